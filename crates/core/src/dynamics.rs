@@ -1,0 +1,108 @@
+//! The plant: eq. (1) with the two-link model of (58), friction and disturbance (Table 1).
+//!
+//! `M(q) qdd + C(q, qd) qd + G(q) + Fd qd + Fs(qd) + Td + J^T Fe = tau`
+//!
+//! Point masses at the distal ends of the links. The printed (58) has two errata, fixed here
+//! (MODEL.md Section 2): M11's cross term lacks the factor m2, and M12 has cos q1 for cos q2.
+
+use nalgebra::{Matrix2, Vector2};
+
+use crate::kinematics::Trig;
+use crate::params::{EstimateParams, PlantParams};
+
+/// Rigid-body parameters of the arm: the true plant, or the controller's estimate.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Body {
+    /// Link 1 length, m.
+    pub l1: f64,
+    /// Link 2 length, m.
+    pub l2: f64,
+    /// Mass 1, kg.
+    pub m1: f64,
+    /// Mass 2, kg.
+    pub m2: f64,
+    /// Gravity, m/s^2.
+    pub g: f64,
+}
+
+impl From<&PlantParams> for Body {
+    fn from(p: &PlantParams) -> Self {
+        Body {
+            l1: p.l1,
+            l2: p.l2,
+            m1: p.m1,
+            m2: p.m2,
+            g: p.g,
+        }
+    }
+}
+
+impl From<&EstimateParams> for Body {
+    fn from(p: &EstimateParams) -> Self {
+        Body {
+            l1: p.l1,
+            l2: p.l2,
+            m1: p.m1,
+            m2: p.m2,
+            g: p.g,
+        }
+    }
+}
+
+impl Body {
+    /// Inertia matrix `M(q)`, kg m^2. Eq. (58), corrected.
+    pub fn inertia(&self, t: &Trig) -> Matrix2<f64> {
+        let Body { l1, l2, m1, m2, .. } = *self;
+        let m22 = m2 * l2 * l2;
+        let m12 = m22 + m2 * l1 * l2 * t.c2;
+        let m11 = (m1 + m2) * l1 * l1 + m22 + 2.0 * m2 * l1 * l2 * t.c2;
+        Matrix2::new(m11, m12, m12, m22)
+    }
+
+    /// Time derivative of `M(q)` along `qd`, kg m^2/s.
+    pub fn inertia_dot(&self, t: &Trig, qd: &Vector2<f64>) -> Matrix2<f64> {
+        let d = -self.m2 * self.l1 * self.l2 * t.s2 * qd[1];
+        Matrix2::new(2.0 * d, d, d, 0.0)
+    }
+
+    /// Coriolis and centrifugal matrix `C(q, qd)` in Christoffel form (Property 2:
+    /// `Mdot - 2C` is skew-symmetric), kg m^2/s. With `h = m2 l1 l2 sin q2`:
+    /// `C = [[-h qd2, -h (qd1 + qd2)], [h qd1, 0]]`.
+    pub fn coriolis(&self, t: &Trig, qd: &Vector2<f64>) -> Matrix2<f64> {
+        let h = self.m2 * self.l1 * self.l2 * t.s2;
+        Matrix2::new(-h * qd[1], -h * (qd[0] + qd[1]), h * qd[0], 0.0)
+    }
+
+    /// The factorisation behind the printed Table 3, `C' = [[0, -h (2 qd1 + qd2)], [h qd1, 0]]`:
+    /// `C' qd = C qd`, but `Mdot - 2C'` is not skew-symmetric.
+    pub fn coriolis_table3(&self, t: &Trig, qd: &Vector2<f64>) -> Matrix2<f64> {
+        let h = self.m2 * self.l1 * self.l2 * t.s2;
+        Matrix2::new(0.0, -h * (2.0 * qd[0] + qd[1]), h * qd[0], 0.0)
+    }
+
+    /// Gravity torque `G(q)`, N m.
+    pub fn gravity(&self, t: &Trig) -> Vector2<f64> {
+        let g2 = self.m2 * self.g * self.l2 * t.c12;
+        Vector2::new((self.m1 + self.m2) * self.g * self.l1 * t.c1 + g2, g2)
+    }
+
+    /// Total energy `1/2 qd^T M qd + (m1 + m2) g l1 s1 + m2 g l2 s12`, J (MODEL.md Section 10).
+    pub fn energy(&self, t: &Trig, qd: &Vector2<f64>) -> f64 {
+        let kinetic = 0.5 * qd.dot(&(self.inertia(t) * qd));
+        let potential =
+            (self.m1 + self.m2) * self.g * self.l1 * t.s1 + self.m2 * self.g * self.l2 * t.s12;
+        kinetic + potential
+    }
+}
+
+/// Friction and disturbance torques `Fd qd + Fs(qd) + Td`, N m (Table 1), with
+/// `Fs_i(v) = fs_i tanh(v / v_s)`: Coulomb friction smoothed so that the ODE stays Lipschitz.
+pub fn friction_and_disturbance(p: &PlantParams, qd: &Vector2<f64>) -> Vector2<f64> {
+    let mut out = Vector2::zeros();
+    for i in 0..2 {
+        out[i] = p.viscous[i] * qd[i]
+            + p.coulomb[i] * libm::tanh(qd[i] / p.coulomb_smoothing)
+            + p.disturbance[i];
+    }
+    out
+}

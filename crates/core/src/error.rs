@@ -1,0 +1,165 @@
+//! Errors: every one names what was wrong and where, and none is ever a panic.
+
+use std::fmt;
+
+/// An allowed range `[min, max]`, or `(min, max]` when `min_exclusive`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Range {
+    /// Lower bound.
+    pub min: f64,
+    /// Upper bound (always inclusive).
+    pub max: f64,
+    /// Whether the lower bound itself is excluded.
+    pub min_exclusive: bool,
+}
+
+impl Range {
+    /// Whether `v` lies in the range.
+    pub fn contains(&self, v: f64) -> bool {
+        let above = if self.min_exclusive {
+            v > self.min
+        } else {
+            v >= self.min
+        };
+        above && v <= self.max
+    }
+}
+
+impl fmt::Display for Range {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let open = if self.min_exclusive { '(' } else { '[' };
+        write!(f, "{open}{}, {}]", self.min, self.max)
+    }
+}
+
+/// A parameter that cannot be used.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum ParamError {
+    /// The JSON text does not parse.
+    #[error("invalid JSON at line {line}, column {column}: {message}")]
+    Json {
+        /// 1-based line.
+        line: usize,
+        /// 1-based column.
+        column: usize,
+        /// serde_json's message.
+        message: String,
+    },
+    /// A name that the structure does not have.
+    #[error("unknown parameter `{path}` (see `impedance-lab params` for the names)")]
+    UnknownField {
+        /// The dotted name as given.
+        path: String,
+    },
+    /// A value of the wrong type (a string where a number belongs, ...).
+    #[error("`{path}`: {message}")]
+    WrongType {
+        /// The dotted name.
+        path: String,
+        /// What was expected.
+        message: String,
+    },
+    /// A scenario name that is not one of the four.
+    #[error("unknown scenario `{name}`: expected paper-1, paper-2, paper-3 or paper-4")]
+    UnknownScenario {
+        /// The name as given.
+        name: String,
+    },
+    /// NaN or infinity.
+    #[error("`{field}` = {value} is not a finite number")]
+    NotFinite {
+        /// The dotted name.
+        field: String,
+        /// The value.
+        value: f64,
+    },
+    /// A number outside its allowed range.
+    #[error("`{field}` = {value} is out of range: allowed {range}")]
+    OutOfRange {
+        /// The dotted name (with `[i]` for one element of a pair).
+        field: String,
+        /// The value given.
+        value: f64,
+        /// The allowed range.
+        range: Range,
+    },
+    /// `duration / dt` is too many steps.
+    #[error("sim.duration / sim.dt = {steps} steps is more than the cap of {max} steps")]
+    TooManySteps {
+        /// The requested number of steps.
+        steps: f64,
+        /// The cap.
+        max: u64,
+    },
+    /// Too many recorded samples.
+    #[error("the run would record {samples} samples, more than the cap of {max} (raise sim.record_every)")]
+    TooManySamples {
+        /// The requested number of samples.
+        samples: u64,
+        /// The cap.
+        max: u64,
+    },
+}
+
+impl ParamError {
+    /// The dotted name of the field at fault, when there is one.
+    pub fn field(&self) -> Option<&str> {
+        match self {
+            ParamError::UnknownField { path } | ParamError::WrongType { path, .. } => Some(path),
+            ParamError::NotFinite { field, .. } | ParamError::OutOfRange { field, .. } => {
+                Some(field)
+            }
+            ParamError::UnknownScenario { .. } => Some("scenario"),
+            ParamError::TooManySteps { .. } | ParamError::TooManySamples { .. } => Some("sim"),
+            ParamError::Json { .. } => None,
+        }
+    }
+}
+
+/// A run that cannot start or cannot go on.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum SimError {
+    /// The parameters are not valid.
+    #[error(transparent)]
+    Params(#[from] ParamError),
+    /// The initial position is out of the arm's reach.
+    #[error("the start ({x}, {y}) m is unreachable: its distance {distance:.4} m from the base is outside [{reach_min:.4}, {reach_max:.4}] m")]
+    Unreachable {
+        /// Start x, m.
+        x: f64,
+        /// Start y, m.
+        y: f64,
+        /// Its distance from the base, m.
+        distance: f64,
+        /// |l1 - l2|, m.
+        reach_min: f64,
+        /// l1 + l2, m.
+        reach_max: f64,
+    },
+    /// The arm reached (or starts at) a singular pose, |det J| < 1e-6 m^2.
+    #[error("singular pose at t = {t:.4} s: q = ({q1:.6}, {q2:.6}) rad, det J = {det:.3e} m^2")]
+    Singular {
+        /// Time, s.
+        t: f64,
+        /// Joint 1, rad.
+        q1: f64,
+        /// Joint 2, rad.
+        q2: f64,
+        /// det J, m^2.
+        det: f64,
+    },
+    /// The state became non-finite or exploded.
+    #[error("the simulation diverged at t = {t:.4} s: {what}")]
+    Diverged {
+        /// Time, s.
+        t: f64,
+        /// What blew up.
+        what: String,
+    },
+    /// The caller asked the run to stop (progress callback returned false).
+    #[error("the run was cancelled at t = {t:.4} s")]
+    Cancelled {
+        /// Time, s.
+        t: f64,
+    },
+}

@@ -1,0 +1,32 @@
+//! The desired impedance and the modified trajectory, (12)-(15).
+//!
+//! The impedance filter is a second-order state `y` (m) per task axis:
+//! `Md yddot + Bd ydot + Kd y = Fe - F_ref` (14), and the modified desired trajectory is
+//! `Xt = Xd - y` (15) (the paper's X~d). `F_ref = 0` is the paper's pure impedance.
+
+use nalgebra::Vector2;
+
+use crate::params::ImpedanceParams;
+
+/// `yddot = Md^-1 (Fe - F_ref - Bd ydot - Kd y)`, m/s^2. Eq. (14); `F_ref = (force_reference, 0)`.
+pub fn filter_acceleration(
+    p: &ImpedanceParams,
+    y: &Vector2<f64>,
+    ydot: &Vector2<f64>,
+    fe: &Vector2<f64>,
+) -> Vector2<f64> {
+    let f_ref = [p.force_reference, 0.0];
+    let mut a = Vector2::zeros();
+    for i in 0..2 {
+        a[i] = (fe[i] - f_ref[i] - p.damping[i] * ydot[i] - p.stiffness[i] * y[i]) / p.mass[i];
+    }
+    a
+}
+
+/// The analytic steady-state contact force along x, N (MODEL.md Section 4), for a wall at
+/// `x_w` of stiffness `k_w` and a desired position `c_x` held constant past the wall:
+/// `Fe1_ss = k_w (Kd11 (c_x - x_w) + F_ref) / (Kd11 + k_w)`.
+pub fn steady_state_force(p: &ImpedanceParams, c_x: f64, x_w: f64, k_w: f64) -> f64 {
+    let kd = p.stiffness[0];
+    k_w * (kd * (c_x - x_w) + p.force_reference) / (kd + k_w)
+}

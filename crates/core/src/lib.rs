@@ -1,0 +1,54 @@
+//! # impedance-core
+//!
+//! The simulation core of Impedance Lab: a planar two-link arm under the robust (47) and the
+//! adaptive-robust (57) impedance controllers of "Design and Stability Analysis of a Robust
+//! Impedance Control System for a Robot Manipulator". Equation numbers `(N)` refer to that paper;
+//! `MODEL.md` (the project's reference, kept beside the repository in `shared/`) says where the
+//! printed paper is inconsistent and what this crate does instead.
+//!
+//! ## Conventions (stated once, valid everywhere in the crate)
+//!
+//! - **Units**: SI throughout: metres, radians, seconds, kilograms, newtons, newton-metres.
+//! - **Frames**: planar arm, base at the origin, `x` to the right, `y` up, gravity along `-y`.
+//!   `q1` is link 1's angle from `+x`; `q2` is link 2's angle relative to link 1, counter-clockwise
+//!   positive.
+//! - **Vectors**: `[f64; 2]` or `nalgebra::Vector2`, index 0 is `x` (task space) or joint 1.
+//! - **Determinism**: every transcendental function goes through the [`libm`] crate (never `std`'s
+//!   `sin`, `cos`, `exp`, ...), and no `mul_add` is used, so native and wasm32 builds produce the same
+//!   bits. The golden tests check it.
+//!
+//! ## Where the equations live
+//!
+//! | paper | module |
+//! |---|---|
+//! | (5), (6), (8), inverse kinematics | [`kinematics`] |
+//! | (1), (58): plant, friction, disturbance | [`dynamics`] |
+//! | (59), Property 3, Table 3 | [`regressor`] |
+//! | (12)-(15): impedance filter, steady-state force | [`impedance`] |
+//! | the wall (Section 5 of MODEL.md) | [`environment`] |
+//! | the desired trajectory, Table 4/5 | [`trajectory`] |
+//! | (18)-(28), (34), (39), (47); adaptive (48)-(57) | [`controller`] |
+//! | closed loop, RK4, recording | [`sim`] |
+//! | metrics of a run | [`metrics`] |
+//! | parameters, presets, validation | [`params`] |
+//! | the paper's reported figures (Section 9) | [`paper`] |
+
+pub mod controller;
+pub mod dynamics;
+pub mod environment;
+pub mod error;
+pub mod impedance;
+pub mod kinematics;
+pub mod metrics;
+pub mod paper;
+pub mod params;
+pub mod record;
+pub mod regressor;
+pub mod sim;
+pub mod trajectory;
+
+pub use error::{ParamError, SimError};
+pub use metrics::Metrics;
+pub use params::{Params, ParamsBuilder, Scenario};
+pub use record::{Run, Sample, CSV_HEADER};
+pub use sim::{simulate, simulate_with_progress};

@@ -1,0 +1,106 @@
+//! The metrics of a run (MODEL.md Section 12), computed from the recorded samples.
+
+use serde::{Deserialize, Serialize};
+
+use crate::impedance::steady_state_force;
+use crate::record::Run;
+
+/// The tolerance of the settling time, m (1 mm).
+pub const SETTLE_TOLERANCE: f64 = 1e-3;
+
+/// Summary figures of one run. Serialised with MODEL.md's names (the CLI's `--metrics` JSON).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Metrics {
+    /// `max |e_i|` over the run, mm.
+    pub max_error_mm: [f64; 2],
+    /// The earliest recorded `t` from which `|e_i| <= 1 mm` holds for every later sample, s;
+    /// `None` when the last sample is outside the tolerance.
+    pub settle_time_s: [Option<f64>; 2],
+    /// `max fe1`, N.
+    pub force_peak_n: f64,
+    /// Mean `fe1` over the samples with `t >= duration - 1 s`, N.
+    pub force_steady_n: f64,
+    /// The analytic steady state of MODEL.md Section 4 when the wall is enabled, `ax = 0` and
+    /// `cx > x_w`; else `None`, N.
+    pub force_steady_analytic_n: Option<f64>,
+    /// `max |tau_i|`, N m.
+    pub torque_peak_nm: [f64; 2],
+    /// Root mean square of `tau_i` over the samples, N m.
+    pub torque_rms_nm: [f64; 2],
+    /// `eta` (or `eta^`) at the last sample, N m.
+    pub eta_final: f64,
+}
+
+impl Metrics {
+    /// The metrics of a run.
+    pub fn of(run: &Run) -> Metrics {
+        let s = &run.samples;
+        let p = &run.params;
+        let mut max_error_mm = [0.0f64; 2];
+        let mut settle_time_s = [None; 2];
+        let mut torque_peak_nm = [0.0f64; 2];
+        let mut torque_sq = [0.0f64; 2];
+        for i in 0..2 {
+            let mut settled_from = None;
+            for smp in s.iter().rev() {
+                if libm::fabs(smp.e[i]) <= SETTLE_TOLERANCE {
+                    settled_from = Some(smp.t);
+                } else {
+                    break;
+                }
+            }
+            settle_time_s[i] = settled_from;
+        }
+        let mut force_peak_n = 0.0f64;
+        let mut steady_sum = 0.0;
+        let mut steady_n = 0usize;
+        let steady_from = p.sim.duration - 1.0 - 1e-9;
+        for smp in s {
+            for i in 0..2 {
+                max_error_mm[i] = max_error_mm[i].max(libm::fabs(smp.e[i]) * 1e3);
+                torque_peak_nm[i] = torque_peak_nm[i].max(libm::fabs(smp.tau[i]));
+                torque_sq[i] += smp.tau[i] * smp.tau[i];
+            }
+            force_peak_n = force_peak_n.max(smp.fe[0]);
+            if smp.t >= steady_from {
+                steady_sum += smp.fe[0];
+                steady_n += 1;
+            }
+        }
+        let count = s.len().max(1) as f64;
+        let tr = &p.trajectory;
+        let force_steady_analytic_n = (p.wall.enabled
+            && tr.amplitude[0] == 0.0
+            && tr.center[0] > p.wall.position)
+            .then(|| {
+                steady_state_force(
+                    &p.impedance,
+                    tr.center[0],
+                    p.wall.position,
+                    p.wall.stiffness,
+                )
+            });
+        Metrics {
+            max_error_mm,
+            settle_time_s,
+            force_peak_n,
+            force_steady_n: if steady_n > 0 {
+                steady_sum / steady_n as f64
+            } else {
+                0.0
+            },
+            force_steady_analytic_n,
+            torque_peak_nm,
+            torque_rms_nm: [
+                libm::sqrt(torque_sq[0] / count),
+                libm::sqrt(torque_sq[1] / count),
+            ],
+            eta_final: s.last().map_or(0.0, |l| l.eta),
+        }
+    }
+
+    /// Pretty JSON with MODEL.md's names.
+    pub fn to_json(&self) -> String {
+        serde_json::to_string_pretty(self).unwrap_or_default()
+    }
+}
