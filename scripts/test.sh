@@ -1,0 +1,294 @@
+#!/usr/bin/env bash
+# The one test command of Impedance Lab:  bash scripts/test.sh
+#
+# Stages (each timed): setup, fmt, clippy, native tests, doc, wasm tests in Node, wasm tests in
+# headless Chromium, README check, web build, end-to-end tests of the served page (with the
+# latency report). The run fails when any stage fails or a test suite runs no test. The last line
+# is `N passed, M failed` over all suites (a failed stage without failed tests counts as one failure).
+#
+# Environment:
+#   FAIL_FAST=1        stop at the first failed stage (default: run every stage, fail at the end)
+#   STAGES="a b"       run only these stages (names as printed; setup always runs)
+#   IMPEDANCE_CACHE=D  put cargo's target dir in D/target (a cache kept between CI runs; optional)
+#   CHROMIUM, CHROMEDRIVER  browser and driver (default /usr/bin/chromium, /usr/bin/chromedriver)
+set -euo pipefail
+
+cd "$(dirname "${BASH_SOURCE[0]}")/.."
+ROOT="$PWD"
+if [ -f "$HOME/.cargo/env" ]; then
+    # shellcheck disable=SC1091
+    . "$HOME/.cargo/env"
+fi
+case ":$PATH:" in *":$HOME/.cargo/bin:"*) ;; *) export PATH="$HOME/.cargo/bin:$PATH" ;; esac
+
+# shellcheck source=scripts/lib-setup.sh
+. scripts/lib-setup.sh
+
+if [ -n "${IMPEDANCE_CACHE:-}" ]; then
+    export CARGO_TARGET_DIR="$IMPEDANCE_CACHE/target"
+    mkdir -p "$CARGO_TARGET_DIR"
+fi
+TARGET_DIR="${CARGO_TARGET_DIR:-$ROOT/target}"
+export CHROMIUM="${CHROMIUM:-/usr/bin/chromium}"
+export CHROMEDRIVER="${CHROMEDRIVER:-/usr/bin/chromedriver}"
+export CARGO_TERM_COLOR="${CARGO_TERM_COLOR:-never}"
+# The golden tests run full scenarios: the runner's default of 20 s per browser test is too short
+# for a cold debug build on a slow machine.
+export WASM_BINDGEN_TEST_TIMEOUT="${WASM_BINDGEN_TEST_TIMEOUT:-600}"
+
+WORK="$(mktemp -d "${TMPDIR:-/tmp}/impedance-test.XXXXXX")"
+trap 'rm -rf "$WORK"' EXIT
+COUNTS="$WORK/counts"   # lines: suite passed failed
+: >"$COUNTS"
+
+now() { printf '%s' "$EPOCHREALTIME"; }
+elapsed() { awk -v a="$1" -v b="$2" 'BEGIN { printf "%.1f", b - a }'; }
+
+STAGE_NAMES=()
+STAGE_STATUS=()
+STAGE_TIMES=()
+FAILED_STAGES=()
+T_START="$(now)"
+
+stage_status() { # name -> ok / FAILED / skipped / "" (not run yet)
+    local i
+    for i in "${!STAGE_NAMES[@]}"; do
+        if [ "${STAGE_NAMES[$i]}" = "$1" ]; then
+            printf '%s' "${STAGE_STATUS[$i]}"
+            return 0
+        fi
+    done
+}
+
+needs() { # fail this stage early when a stage it depends on did not pass
+    local s st
+    for s in "$@"; do
+        st="$(stage_status "$s")"
+        if [ -n "$st" ] && [ "$st" != "ok" ]; then
+            echo "error: this stage needs stage '$s', which is $st" >&2
+            return 1
+        fi
+    done
+}
+
+wanted() {
+    [ -z "${STAGES:-}" ] && return 0
+    case " $STAGES " in *" $1 "*) return 0 ;; esac
+    return 1
+}
+
+run_stage() {
+    local name="$1"
+    shift
+    if ! wanted "$name" && [ "$name" != setup ]; then
+        return 0
+    fi
+    if [ "${#FAILED_STAGES[@]}" -gt 0 ] && [ "${FAIL_FAST:-0}" = 1 ]; then
+        STAGE_NAMES+=("$name"); STAGE_STATUS+=("skipped"); STAGE_TIMES+=("0.0")
+        return 0
+    fi
+    echo
+    echo "== stage: $name ..."
+    local t0 rc dt
+    t0="$(now)"
+    set +e
+    (
+        set -e
+        "$@"
+    )
+    rc=$?
+    set -e
+    dt="$(elapsed "$t0" "$(now)")"
+    STAGE_NAMES+=("$name")
+    STAGE_TIMES+=("$dt")
+    if [ "$rc" -eq 0 ]; then
+        STAGE_STATUS+=("ok")
+        echo "== stage: $name ok ($dt s)"
+    else
+        STAGE_STATUS+=("FAILED")
+        FAILED_STAGES+=("$name")
+        echo "== stage: $name FAILED, exit $rc ($dt s)"
+    fi
+}
+
+# Runs a cargo test command, tees its output, records the suite's counts and fails when a test
+# failed or no test ran.
+cargo_suite() {
+    local suite="$1"
+    shift
+    local log="$WORK/$suite.log" rc=0
+    "$@" 2>&1 | tee "$log" || rc=$?
+    local counts passed failed
+    counts="$(sed -nE 's/^test result: [A-Za-z]+\. ([0-9]+) passed; ([0-9]+) failed.*/\1 \2/p' "$log" |
+        awk '{ p += $1; f += $2 } END { printf "%d %d", p, f }')"
+    passed="${counts% *}"
+    failed="${counts#* }"
+    echo "$suite $passed $failed" >>"$COUNTS"
+    echo "-- $suite: $passed passed, $failed failed"
+    if [ "$rc" -ne 0 ]; then
+        echo "error: $suite: the command failed (exit $rc)" >&2
+        return "$rc"
+    fi
+    if [ "$failed" -ne 0 ]; then
+        echo "error: $suite: $failed tests failed" >&2
+        return 1
+    fi
+    if [ "$passed" -eq 0 ]; then
+        echo "error: $suite: no test ran" >&2
+        return 1
+    fi
+}
+
+# ---------------------------------------------------------------------------------------------
+# Stages
+
+stage_setup() { setup_all; }
+
+stage_fmt() { cargo fmt --all -- --check; }
+
+stage_clippy() { cargo clippy --workspace --all-targets -- -D warnings; }
+
+stage_native_tests() { cargo_suite native cargo test --workspace --no-fail-fast; }
+
+stage_doc() { RUSTDOCFLAGS="-D warnings" cargo doc --workspace --no-deps; }
+
+stage_wasm_node() {
+    CARGO_TARGET_WASM32_UNKNOWN_UNKNOWN_RUNNER=wasm-bindgen-test-runner \
+        cargo_suite wasm-node cargo test --target wasm32-unknown-unknown -p impedance-core --no-fail-fast
+}
+
+stage_wasm_chromium() {
+    if ! grep -qE '^[[:space:]]*browser-tests[[:space:]]*=' crates/core/Cargo.toml; then
+        echo "error: crates/core/Cargo.toml has no [features] browser-tests" >&2
+        return 1
+    fi
+    CARGO_TARGET_WASM32_UNKNOWN_UNKNOWN_RUNNER=wasm-bindgen-test-runner \
+        cargo_suite wasm-chromium cargo test --target wasm32-unknown-unknown -p impedance-core \
+        --features browser-tests --no-fail-fast
+}
+
+stage_readme() {
+    cargo build --release -p impedance-lab
+    "$TARGET_DIR/release/impedance-lab" reproduce --out "$WORK/reproduce" --check-readme README.md
+}
+
+stage_web_build() {
+    bash scripts/build-web.sh
+    if ! ls pkg/*.wasm >/dev/null 2>&1; then
+        echo "error: scripts/build-web.sh left no pkg/*.wasm" >&2
+        return 1
+    fi
+}
+
+free_port() {
+    node -e 'const s = require("net").createServer(); s.listen(0, "127.0.0.1", () => { console.log(s.address().port); s.close(); });'
+}
+
+wait_for_http() { # url timeout_s
+    node -e '
+        const [url, secs] = process.argv.slice(1);
+        const end = Date.now() + secs * 1000;
+        (async function poll() {
+            try { const r = await fetch(url); if (r.status < 500) process.exit(0); } catch (_) {}
+            if (Date.now() > end) { console.error("no answer from " + url); process.exit(1); }
+            setTimeout(poll, 100);
+        })();' "$1" "$2"
+}
+
+stage_e2e() {
+    needs web-build
+    cargo build --release -p impedance-lab
+    local port server_pid
+    port="$(free_port)"
+    node_modules/.bin/http-server . -a 127.0.0.1 -p "$port" -c-1 --silent &
+    server_pid=$!
+    # shellcheck disable=SC2064
+    trap "kill $server_pid 2>/dev/null || true" EXIT
+    wait_for_http "http://127.0.0.1:$port/" 30
+
+    export IMPEDANCE_BASE_URL="http://127.0.0.1:$port"
+    export IMPEDANCE_CLI="$TARGET_DIR/release/impedance-lab"
+    export IMPEDANCE_E2E_OUT="$ROOT/tests/e2e/out"
+    mkdir -p "$IMPEDANCE_E2E_OUT"
+    rm -f "$IMPEDANCE_E2E_OUT/latency.json"
+
+    local tap="$WORK/e2e.tap" rc=0
+    node --test --test-concurrency=1 \
+        --test-reporter=spec --test-reporter-destination=stdout \
+        --test-reporter=tap --test-reporter-destination="$tap" \
+        tests/e2e/*.test.mjs || rc=$?
+    local passed failed
+    passed="$(sed -nE 's/^# pass ([0-9]+)$/\1/p' "$tap" | tail -n1)"
+    failed="$(sed -nE 's/^# fail ([0-9]+)$/\1/p' "$tap" | tail -n1)"
+    passed="${passed:-0}"
+    failed="${failed:-0}"
+    echo "e2e $passed $failed" >>"$COUNTS"
+    echo "-- e2e: $passed passed, $failed failed (screenshots in tests/e2e/out/)"
+    if [ -f "$IMPEDANCE_E2E_OUT/latency.json" ]; then
+        node -e '
+            const l = require(process.argv[1]);
+            const f = (x) => (x == null ? "n/a" : Number(x).toFixed(1) + " ms");
+            console.log(`-- latency (report only): slider-to-redraw p50 ${f(l.p50)}, p95 ${f(l.p95)}, max ${f(l.max)} over ${l.count} redraws; exact run: sim ${l.sim_ms ?? "n/a"} ms, draw ${l.draw_ms ?? "n/a"} ms`);
+        ' "$IMPEDANCE_E2E_OUT/latency.json"
+    else
+        echo "-- latency: no figures recorded (tests/e2e/out/latency.json missing)"
+    fi
+    if [ "$rc" -ne 0 ]; then
+        return "$rc"
+    fi
+    if [ "$passed" -eq 0 ]; then
+        echo "error: e2e: no test ran" >&2
+        return 1
+    fi
+}
+
+# ---------------------------------------------------------------------------------------------
+
+run_stage setup stage_setup
+if [ "$(stage_status setup)" != ok ]; then
+    echo "setup failed: not running the other stages" >&2
+    echo "0 passed, 1 failed"
+    exit 1
+fi
+run_stage fmt stage_fmt
+run_stage clippy stage_clippy
+run_stage native-tests stage_native_tests
+run_stage doc stage_doc
+run_stage wasm-node stage_wasm_node
+run_stage wasm-chromium stage_wasm_chromium
+run_stage readme stage_readme
+run_stage web-build stage_web_build
+run_stage e2e stage_e2e
+
+# ---------------------------------------------------------------------------------------------
+# Summary
+
+echo
+echo "== summary (total $(elapsed "$T_START" "$(now)") s)"
+for i in "${!STAGE_NAMES[@]}"; do
+    printf '   %-14s %-8s %8s s\n' "${STAGE_NAMES[$i]}" "${STAGE_STATUS[$i]}" "${STAGE_TIMES[$i]}"
+done
+total_passed=0
+total_failed=0
+while read -r suite p f; do
+    printf '   suite %-12s %5d passed %5d failed\n' "$suite" "$p" "$f"
+    total_passed=$((total_passed + p))
+    total_failed=$((total_failed + f))
+done <"$COUNTS"
+# A failed stage with no failed test in it (fmt, clippy, a build, a suite that ran nothing)
+# still counts as one failure, so that "M failed" is 0 exactly when the run passes.
+for s in "${FAILED_STAGES[@]}"; do
+    f="$(awk -v s="$s" '
+        BEGIN { m["native-tests"] = "native"; m["wasm-node"] = "wasm-node"; m["wasm-chromium"] = "wasm-chromium"; m["e2e"] = "e2e" }
+        $1 == m[s] { f += $3 } END { print f + 0 }' "$COUNTS")"
+    if [ "$f" -eq 0 ]; then
+        total_failed=$((total_failed + 1))
+    fi
+done
+if [ "${#FAILED_STAGES[@]}" -gt 0 ]; then
+    echo "   failed stages: ${FAILED_STAGES[*]}"
+fi
+echo "$total_passed passed, $total_failed failed"
+if [ "${#FAILED_STAGES[@]}" -gt 0 ]; then
+    exit 1
+fi
