@@ -1,0 +1,220 @@
+// Shared helpers of the end-to-end tests (node --test + playwright-core + Debian's chromium).
+//
+// Environment (scripts/test.sh sets them):
+//   IMPEDANCE_BASE_URL  the static server's root, e.g. http://127.0.0.1:8080
+//   IMPEDANCE_PAGE_URL  the page itself (default: discovered under the base URL)
+//   IMPEDANCE_CLI       the release CLI binary (for the CSV comparison)
+//   IMPEDANCE_E2E_OUT   where screenshots and latency.json go (default tests/e2e/out)
+//   CHROMIUM            the browser (default /usr/bin/chromium)
+import { chromium } from 'playwright-core';
+import { mkdirSync } from 'node:fs';
+import path from 'node:path';
+import { fileURLToPath } from 'node:url';
+
+const here = path.dirname(fileURLToPath(import.meta.url));
+export const OUT_DIR = process.env.IMPEDANCE_E2E_OUT || path.join(here, 'out');
+mkdirSync(OUT_DIR, { recursive: true });
+
+export const PLOTS = ['x1', 'x2', 'error', 'force', 'torque', 'sliding', 'eta', 'arm'];
+export const SCENARIOS = ['paper-1', 'paper-2', 'paper-3', 'paper-4'];
+
+// A full 5 s run in a slow CI browser, with margin.
+export const T_RUN = 60_000;
+
+const CHROMIUM_ARGS = [
+  '--no-sandbox',
+  '--disable-gpu',
+  '--disable-quic',
+  '--no-first-run',
+  '--disable-background-networking',
+  '--disable-component-update',
+  '--disable-sync',
+];
+
+/** Launches headless Chromium; playwright gives every launch a fresh temporary profile. */
+export async function launch() {
+  return chromium.launch({
+    executablePath: process.env.CHROMIUM || '/usr/bin/chromium',
+    headless: true,
+    args: CHROMIUM_ARGS,
+  });
+}
+
+let pageUrlCache;
+/** The page's URL: IMPEDANCE_PAGE_URL, else the first of a few candidates that serves HTML loading pkg/. */
+export async function pageUrl() {
+  if (pageUrlCache) return pageUrlCache;
+  if (process.env.IMPEDANCE_PAGE_URL) return (pageUrlCache = process.env.IMPEDANCE_PAGE_URL);
+  const base = (process.env.IMPEDANCE_BASE_URL || 'http://127.0.0.1:8080').replace(/\/$/, '');
+  for (const p of ['/', '/index.html', '/web/', '/web/index.html', '/dist/', '/pkg/']) {
+    try {
+      const r = await fetch(base + p);
+      const body = r.ok ? await r.text() : '';
+      // http-server lists a directory without index.html as "Index of /...": not the page.
+      if (/<html/i.test(body) && !/Index of \//.test(body)) return (pageUrlCache = base + p);
+    } catch (_) {
+      // try the next one
+    }
+  }
+  return (pageUrlCache = base + '/');
+}
+
+/** A query string from [name, value] pairs, values encoded as a browser would send them. */
+export function query(pairs) {
+  return '?' + pairs.map(([k, v]) => `${encodeURIComponent(k)}=${encodeURIComponent(v)}`).join('&');
+}
+
+/**
+ * Opens the page (with an optional raw query string such as "?scenario=paper-3") in a new context
+ * and records console errors, page errors and dialogs. Waits until the page is ready unless
+ * `wait: false`.
+ */
+export async function openPage(browser, q = '', { wait = true, viewport = { width: 1400, height: 1000 } } = {}) {
+  const context = await browser.newContext({ viewport, acceptDownloads: true });
+  const page = await context.newPage();
+  const log = { consoleErrors: [], pageErrors: [], dialogs: [] };
+  page.on('console', (m) => {
+    if (m.type() === 'error') log.consoleErrors.push(m.text());
+  });
+  page.on('pageerror', (e) => log.pageErrors.push(String(e && e.stack ? e.stack : e)));
+  page.on('dialog', async (d) => {
+    log.dialogs.push(`${d.type()}: ${d.message()}`);
+    await d.dismiss().catch(() => {});
+  });
+  const url = (await pageUrl()) + q;
+  await page.goto(url, { waitUntil: 'load' });
+  if (wait) {
+    await waitReady(page);
+    await waitExact(page);
+  }
+  return { page, context, log, url };
+}
+
+export async function waitReady(page, timeout = T_RUN) {
+  await page.waitForFunction(() => document.body && document.body.dataset.ready === '1', null, { timeout });
+}
+
+export async function waitExact(page, timeout = T_RUN) {
+  await page.waitForFunction(() => !!window.__impedanceLab && window.__impedanceLab.exact === true, null, {
+    timeout,
+  });
+}
+
+export async function runs(page) {
+  return page.evaluate(() => Number(document.body.dataset.runs || 0));
+}
+
+/** Waits for a redraw after `before` (a value of runs()); with exact, for the exact one. */
+export async function waitRedraw(page, before, { exact = true, timeout = T_RUN } = {}) {
+  await page.waitForFunction(
+    ([b, ex]) =>
+      Number(document.body.dataset.runs || 0) > b && (!ex || (!!window.__impedanceLab && window.__impedanceLab.exact === true)),
+    [before, exact],
+    { timeout },
+  );
+}
+
+/** Runs `action` and waits for the (exact) redraw it causes. */
+export async function redrawAfter(page, action, opts) {
+  const before = await runs(page);
+  await action();
+  await waitRedraw(page, before, opts);
+}
+
+/** The pixels of every plot canvas, as data URLs keyed by plot name. */
+export async function snapshot(page) {
+  return page.evaluate(() => {
+    const out = {};
+    for (const c of document.querySelectorAll('canvas[data-plot]')) out[c.dataset.plot] = c.toDataURL();
+    return out;
+  });
+}
+
+/** Names of the plots whose pixels differ between two snapshots. */
+export function changed(a, b) {
+  const names = new Set([...Object.keys(a), ...Object.keys(b)]);
+  return [...names].filter((n) => a[n] !== b[n]);
+}
+
+/** Facts about every range slider of the page: path, min, max, step, value, disabled. */
+export async function sliders(page) {
+  return page.evaluate(() =>
+    [...document.querySelectorAll('input[type=range][data-param]')].map((el) => ({
+      path: el.dataset.param,
+      min: Number(el.min === '' ? 0 : el.min),
+      max: Number(el.max === '' ? 100 : el.max),
+      step: el.step,
+      value: el.value,
+      disabled: el.disabled,
+    })),
+  );
+}
+
+export function sliderSel(p) {
+  return `input[type=range][data-param="${p.replace(/(["\\])/g, '\\$1')}"]`;
+}
+export function numberSel(p) {
+  return `input[type=number][data-param-number="${p.replace(/(["\\])/g, '\\$1')}"]`;
+}
+
+/** Sets a slider like a user would (value, then input and change events); returns the value the browser took. */
+export async function setSlider(page, p, value) {
+  return page.evaluate(
+    ([sel, v]) => {
+      const el = document.querySelector(sel);
+      if (!el) throw new Error('no slider ' + sel);
+      el.value = String(v);
+      el.dispatchEvent(new Event('input', { bubbles: true }));
+      el.dispatchEvent(new Event('change', { bubbles: true }));
+      return el.value;
+    },
+    [sliderSel(p), value],
+  );
+}
+
+export async function numberValue(page, p) {
+  return page.evaluate((sel) => {
+    const el = document.querySelector(sel);
+    return el ? el.value : null;
+  }, numberSel(p));
+}
+
+export async function sliderValue(page, p) {
+  return page.evaluate((sel) => {
+    const el = document.querySelector(sel);
+    return el ? el.value : null;
+  }, sliderSel(p));
+}
+
+/** True when two numeric strings denote the same value (to a relative 1e-9, or both parse equal). */
+export function sameNumber(a, b) {
+  const x = Number(a);
+  const y = Number(b);
+  if (!Number.isFinite(x) || !Number.isFinite(y)) return false;
+  return Math.abs(x - y) <= 1e-9 * Math.max(1, Math.abs(x), Math.abs(y));
+}
+
+export async function text(page, sel) {
+  return page.evaluate((s) => {
+    const el = document.querySelector(s);
+    return el ? el.textContent.trim() : null;
+  }, sel);
+}
+
+export async function shot(page, name) {
+  await page.screenshot({ path: path.join(OUT_DIR, name + '.png'), fullPage: true });
+}
+
+/** Clicks a download button and returns { name, bytes }. */
+export async function download(page, sel) {
+  const [dl] = await Promise.all([page.waitForEvent('download', { timeout: T_RUN }), page.click(sel)]);
+  const file = await dl.path();
+  const { readFileSync } = await import('node:fs');
+  return { name: dl.suggestedFilename(), bytes: readFileSync(file) };
+}
+
+export function percentile(sorted, p) {
+  if (sorted.length === 0) return null;
+  const i = Math.min(sorted.length - 1, Math.max(0, Math.ceil((p / 100) * sorted.length) - 1));
+  return sorted[i];
+}

@@ -1,0 +1,228 @@
+// The page: loads cleanly, the scenario picker, the controller kind, the wall and torque-limit
+// switches, URL parameters, the unreachable-start error, the pinned ghost, exports, screenshots.
+import { test, before, after } from 'node:test';
+import assert from 'node:assert/strict';
+import {
+  launch, openPage, snapshot, changed, redrawAfter, runs, waitRedraw, waitExact, setSlider, sliderValue,
+  numberValue, sameNumber, sliders, text, shot, download, query, PLOTS, SCENARIOS, T_RUN,
+} from './helpers.mjs';
+
+let browser;
+before(async () => {
+  browser = await launch();
+});
+after(async () => {
+  await browser?.close();
+});
+
+test('the page loads, draws every plot, and logs no console error or page error', { timeout: 2 * T_RUN }, async () => {
+  const { page, context, log } = await openPage(browser);
+  try {
+    const snap = await snapshot(page);
+    assert.deepEqual(Object.keys(snap).sort(), [...PLOTS].sort(), 'canvas[data-plot] for every plot');
+    for (const name of PLOTS) {
+      const n = await page.locator(`[data-export-png="${name}"]`).count();
+      assert.equal(n, 1, `one export button for plot ${name}`);
+    }
+    for (const sel of ['#scenario', '#controller-kind', '#reset', '#torque-limit-enabled', '#wall-enabled',
+      '#export-csv', '#export-json', '#pin', '#unpin', '#error', '#messages', '#sim-ms', '#draw-ms']) {
+      assert.equal(await page.locator(sel).count(), 1, `element ${sel}`);
+    }
+    assert.ok((await runs(page)) >= 1, 'at least one finished redraw');
+    assert.equal(await text(page, '#error'), '', 'no simulation error for the defaults');
+    assert.equal(await page.locator('#messages > *').count(), 0, 'no message for a plain URL');
+    assert.ok((await sliders(page)).length > 0, 'sliders input[type=range][data-param]');
+    assert.deepEqual(log.pageErrors, [], 'page errors');
+    assert.deepEqual(log.consoleErrors, [], 'console errors');
+    await shot(page, 'default');
+  } finally {
+    await context.close();
+  }
+});
+
+test('the scenario picker changes the plots and the URL', { timeout: 4 * T_RUN }, async () => {
+  const { page, context, log } = await openPage(browser);
+  try {
+    assert.equal(await page.inputValue('#scenario'), 'paper-1', 'the default scenario');
+    await shot(page, 'scenario-paper-1');
+    let prev = await snapshot(page);
+    for (const s of ['paper-2', 'paper-3', 'paper-4', 'paper-1']) {
+      await redrawAfter(page, () => page.selectOption('#scenario', s));
+      await page.waitForFunction((name) => new URLSearchParams(location.search).get('scenario') === name, s, {
+        timeout: 10_000,
+      });
+      const snap = await snapshot(page);
+      assert.ok(changed(prev, snap).length > 0, `selecting ${s} changes the plots`);
+      const kind = await page.inputValue('#controller-kind');
+      assert.equal(kind, s === 'paper-2' || s === 'paper-4' ? 'adaptive' : 'robust', `${s}: controller kind`);
+      const wall = await page.isChecked('#wall-enabled');
+      assert.equal(wall, s === 'paper-3' || s === 'paper-4', `${s}: wall switch`);
+      if (s !== 'paper-1') await shot(page, `scenario-${s}`);
+      prev = snap;
+    }
+    assert.deepEqual(log.pageErrors, []);
+  } finally {
+    await context.close();
+  }
+});
+
+test('the controller kind switches between robust and adaptive', { timeout: 2 * T_RUN }, async () => {
+  const { page, context } = await openPage(browser);
+  try {
+    const a = await snapshot(page);
+    await redrawAfter(page, () => page.selectOption('#controller-kind', 'adaptive'));
+    const b = await snapshot(page);
+    assert.ok(changed(a, b).includes('eta'), `adaptive changes the eta plot (changed: ${changed(a, b)})`);
+    await redrawAfter(page, () => page.selectOption('#controller-kind', 'robust'));
+    const c = await snapshot(page);
+    assert.deepEqual(changed(a, c), [], 'back to robust draws the robust run again');
+  } finally {
+    await context.close();
+  }
+});
+
+test('the wall and torque-limit switches change the plots', { timeout: 2 * T_RUN }, async () => {
+  const { page, context } = await openPage(browser, '?scenario=paper-3');
+  try {
+    const a = await snapshot(page);
+    await redrawAfter(page, () => page.click('#wall-enabled'));
+    const b = await snapshot(page);
+    assert.ok(changed(a, b).includes('force'), `no wall: the force plot changes (changed: ${changed(a, b)})`);
+    await redrawAfter(page, () => page.click('#wall-enabled'));
+    await redrawAfter(page, () => page.click('#torque-limit-enabled'));
+    const c = await snapshot(page);
+    assert.ok(changed(a, c).includes('torque'), `torque limit: the torque plot changes (changed: ${changed(a, c)})`);
+  } finally {
+    await context.close();
+  }
+});
+
+test('reset returns to the scenario defaults', { timeout: 2 * T_RUN }, async () => {
+  const { page, context } = await openPage(browser);
+  try {
+    const a = await snapshot(page);
+    const g0 = await sliderValue(page, 'controller.gamma');
+    await redrawAfter(page, () => setSlider(page, 'controller.gamma', 40));
+    assert.ok(changed(a, await snapshot(page)).length > 0);
+    await redrawAfter(page, () => page.click('#reset'));
+    assert.ok(sameNumber(await sliderValue(page, 'controller.gamma'), g0), 'gamma back to its default');
+    assert.deepEqual(changed(a, await snapshot(page)), [], 'the default plots again');
+  } finally {
+    await context.close();
+  }
+});
+
+test('a URL query sets the parameters', { timeout: 2 * T_RUN }, async () => {
+  const { page, context, log } = await openPage(browser, '?scenario=paper-3&controller.gamma=40&impedance.stiffness=[300,300]');
+  try {
+    assert.equal(await page.inputValue('#scenario'), 'paper-3');
+    assert.ok(sameNumber(await sliderValue(page, 'controller.gamma'), 40), 'gamma slider shows 40');
+    assert.ok(sameNumber(await numberValue(page, 'controller.gamma'), 40), 'gamma number shows 40');
+    const all = (await sliders(page)).map((s) => s.path);
+    const stiff = all.filter((p) => p === 'impedance.stiffness' || /^impedance\.stiffness\[\d\]$/.test(p));
+    assert.ok(stiff.length > 0, 'a slider for impedance.stiffness');
+    for (const p of stiff) assert.ok(sameNumber(await sliderValue(page, p), 300), `${p} shows 300`);
+    assert.equal(await page.locator('#messages > *').count(), 0, 'no message for a valid query');
+    assert.equal(await text(page, '#error'), '');
+    assert.deepEqual(log.pageErrors, []);
+
+    // The same query, percent-encoded as links usually are, gives the same run.
+    const a = await snapshot(page);
+    const enc = await openPage(browser, query([['scenario', 'paper-3'], ['controller.gamma', '40'], ['impedance.stiffness', '[300,300]']]));
+    try {
+      assert.deepEqual(changed(a, await snapshot(enc.page)), [], 'encoded query: same plots');
+    } finally {
+      await enc.context.close();
+    }
+  } finally {
+    await context.close();
+  }
+});
+
+test('an unreachable start shows its error', { timeout: 2 * T_RUN }, async () => {
+  const { page, context, log } = await openPage(browser, '?trajectory.start=[0.9,0.9]', { wait: false });
+  try {
+    await page.waitForFunction(() => {
+      const e = document.querySelector('#error');
+      return !!e && e.textContent.trim() !== '';
+    }, null, { timeout: T_RUN });
+    const err = await text(page, '#error');
+    assert.match(err, /unreachable/i, `#error says why: ${err}`);
+    assert.deepEqual(log.pageErrors, [], 'no page error (no panic)');
+    await shot(page, 'error-unreachable');
+  } finally {
+    await context.close();
+  }
+});
+
+test('a pinned run stays as a ghost', { timeout: 3 * T_RUN }, async () => {
+  const { page, context } = await openPage(browser);
+  try {
+    const a = await snapshot(page);
+    // Pinning may redraw (the ghost over the same run) or not: let it finish either way.
+    const r0 = await runs(page);
+    await page.click('#pin');
+    await waitRedraw(page, r0, { timeout: 2_000 }).catch(() => {});
+    const before = await runs(page);
+    const v = await setSlider(page, 'controller.gamma', 40);
+    await waitRedraw(page, before);
+    const withGhost = await snapshot(page);
+    assert.ok(changed(a, withGhost).length > 0, 'the plots change');
+    await shot(page, 'ghost');
+
+    const plain = await openPage(browser, `?controller.gamma=${v}`);
+    let noGhost;
+    try {
+      noGhost = await snapshot(plain.page);
+    } finally {
+      await plain.context.close();
+    }
+    const ghostIn = changed(noGhost, withGhost).filter((n) => n !== 'arm');
+    assert.ok(ghostIn.length > 0, 'the ghost is drawn: the plots differ from the same run without a pin');
+
+    await redrawAfter(page, () => page.click('#unpin'));
+    const unpinned = await snapshot(page);
+    assert.ok(changed(withGhost, unpinned).length > 0, 'unpin removes the ghost');
+  } finally {
+    await context.close();
+  }
+});
+
+test('CSV, JSON and PNG exports download files', { timeout: 3 * T_RUN }, async () => {
+  const { page, context } = await openPage(browser);
+  try {
+    const csv = await download(page, '#export-csv');
+    assert.equal(csv.name, 'impedance-lab.csv');
+    const lines = csv.bytes.toString('utf8').trimEnd().split('\n');
+    assert.match(lines[0], /^t,q1,q2,/, 'CSV header');
+    assert.equal(lines.length, 1 + 5001, 'header + 5001 samples for 5 s');
+
+    const json = await download(page, '#export-json');
+    assert.match(json.name, /\.json$/);
+    const obj = JSON.parse(json.bytes.toString('utf8'));
+    assert.equal(typeof obj, 'object');
+
+    for (const name of PLOTS) {
+      const png = await download(page, `[data-export-png="${name}"]`);
+      assert.match(png.name, /\.png$/, `${name}: a .png file`);
+      assert.deepEqual([...png.bytes.subarray(0, 8)], [137, 80, 78, 71, 13, 10, 26, 10], `${name}: PNG bytes`);
+    }
+  } finally {
+    await context.close();
+  }
+});
+
+test('every scenario draws without error (screenshots)', { timeout: 4 * T_RUN }, async () => {
+  for (const s of SCENARIOS) {
+    const { page, context, log } = await openPage(browser, `?scenario=${s}`);
+    try {
+      assert.equal(await text(page, '#error'), '', `${s}: no error`);
+      assert.deepEqual(log.pageErrors, [], `${s}: no page error`);
+      assert.deepEqual(log.consoleErrors, [], `${s}: no console error`);
+      await waitExact(page);
+      await shot(page, `url-${s}`);
+    } finally {
+      await context.close();
+    }
+  }
+});
