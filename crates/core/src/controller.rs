@@ -37,8 +37,8 @@ pub struct Controller {
 /// What the controller measures and knows at one instant.
 #[derive(Clone, Copy, Debug)]
 pub struct ControlInput {
-    /// Time, s.
-    pub t: f64,
+    /// `exp(-beta t)` at the current time `t` (s), computed once per time by the caller.
+    pub decay: f64,
     /// Trigonometry of the measured `q`.
     pub trig: Trig,
     /// Joint velocities, rad/s.
@@ -85,6 +85,11 @@ impl Controller {
         }
     }
 
+    /// `exp(-beta t)`, the decay of the boundary layers of `u` and `u_r`.
+    pub fn decay(&self, t: f64) -> f64 {
+        libm::exp(-self.params.beta * t)
+    }
+
     /// The torque law (47), or (57) for the adaptive kind. `None` when `J` cannot be inverted.
     pub fn compute(&self, inp: &ControlInput) -> Option<ControlOutput> {
         let c = &self.params;
@@ -106,7 +111,7 @@ impl Controller {
             ForceMap::Transpose => inp.j.transpose() * inp.fe,
             ForceMap::Inverse => j_inv * inp.fe,
         };
-        let decay = libm::exp(-c.beta * inp.t);
+        let decay = inp.decay;
         let s_norm = norm(&s_q);
         // (39)
         let wts = w.transpose() * s_q;

@@ -11,6 +11,11 @@ use crate::params::Elbow;
 /// `|det J|` below this (m^2) is a singular pose.
 pub const SINGULAR_DET: f64 = 1e-6;
 
+/// Whether `det J` (m^2) marks a singular pose: `|det J| < 1e-6`, or not a number.
+pub fn is_singular(det: f64) -> bool {
+    !det.is_finite() || libm::fabs(det) < SINGULAR_DET
+}
+
 /// The sines and cosines of a pose, computed once (through `libm`) and shared by the kinematics,
 /// the plant, the regressor and the controller.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -30,11 +35,14 @@ pub struct Trig {
 }
 
 impl Trig {
-    /// The trigonometry of `q` (rad).
+    /// The trigonometry of `q` (rad). `cos(q1 + q2)` and `sin(q1 + q2)` come from the angle-sum
+    /// identities (two `libm::sincos` calls instead of three); they agree with a direct evaluation
+    /// to within a few ulps, and are the same bits on every target.
     pub fn new(q: &Vector2<f64>) -> Trig {
         let (s1, c1) = libm::sincos(q[0]);
         let (s2, c2) = libm::sincos(q[1]);
-        let (s12, c12) = libm::sincos(q[0] + q[1]);
+        let c12 = c1 * c2 - s1 * s2;
+        let s12 = s1 * c2 + c1 * s2;
         Trig {
             c1,
             s1,

@@ -40,16 +40,13 @@ impl Metrics {
         let mut settle_time_s = [None; 2];
         let mut torque_peak_nm = [0.0f64; 2];
         let mut torque_sq = [0.0f64; 2];
-        for i in 0..2 {
-            let mut settled_from = None;
-            for smp in s.iter().rev() {
-                if libm::fabs(smp.e[i]) <= SETTLE_TOLERANCE {
-                    settled_from = Some(smp.t);
-                } else {
-                    break;
-                }
-            }
-            settle_time_s[i] = settled_from;
+        for (i, settle) in settle_time_s.iter_mut().enumerate() {
+            *settle = s
+                .iter()
+                .rev()
+                .take_while(|smp| libm::fabs(smp.e[i]) <= SETTLE_TOLERANCE)
+                .last()
+                .map(|smp| smp.t);
         }
         let mut force_peak_n = 0.0f64;
         let mut steady_sum = 0.0;

@@ -389,7 +389,7 @@ impl Params {
     pub fn samples(&self) -> u64 {
         let n = self.steps();
         let every = u64::from(self.sim.record_every.max(1));
-        n / every + 1 + u64::from(n % every != 0)
+        n / every + 1 + u64::from(!n.is_multiple_of(every))
     }
 
     /// Checks every number against [`SPECS`] and the run against [`MAX_STEPS`] and [`MAX_SAMPLES`].
@@ -416,7 +416,7 @@ impl Params {
             }
         }
         let steps = libm::round(self.sim.duration / self.sim.dt);
-        if !(steps <= MAX_STEPS as f64) {
+        if steps.is_nan() || steps > MAX_STEPS as f64 {
             return Err(ParamError::TooManySteps {
                 steps,
                 max: MAX_STEPS,

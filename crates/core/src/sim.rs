@@ -13,7 +13,7 @@ use crate::dynamics::{friction_and_disturbance, Body};
 use crate::environment::contact_force;
 use crate::error::SimError;
 use crate::impedance::filter_acceleration;
-use crate::kinematics::{inverse2, Links, Trig, SINGULAR_DET};
+use crate::kinematics::{inverse2, is_singular, Links, Trig};
 use crate::params::Params;
 use crate::record::{Run, Sample};
 use crate::trajectory::desired;
@@ -80,7 +80,7 @@ impl ClosedLoop {
         let q = self.links.inverse(tr.start, tr.elbow)?;
         let trig = Trig::new(&q);
         let det = self.links.det_jacobian(&trig);
-        if !(libm::fabs(det) >= SINGULAR_DET) {
+        if is_singular(det) {
             return Err(SimError::Singular {
                 t: 0.0,
                 q1: q[0],
@@ -92,8 +92,24 @@ impl ClosedLoop {
         Ok([q[0], q[1], 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, phi[0], phi[1]])
     }
 
+    /// What depends on time alone: the desired trajectory and `exp(-beta t)`. RK4 needs three
+    /// distinct times per step, so this is computed three times, not four.
+    pub fn time_terms(&self, t: f64) -> TimeTerms {
+        TimeTerms {
+            t,
+            desired: desired(&self.params.trajectory, t),
+            decay: self.controller.decay(t),
+        }
+    }
+
     /// One evaluation of the closed loop at time `t` (s): the state's derivative and the outputs.
     pub fn eval(&self, t: f64, s: &State) -> Result<(State, Outputs), SimError> {
+        self.eval_at(&self.time_terms(t), s)
+            .map_err(|e| e.into_sim_error(t, s))
+    }
+
+    /// [`ClosedLoop::eval`] with the time terms computed beforehand.
+    pub fn eval_at(&self, tt: &TimeTerms, s: &State) -> Result<(State, Outputs), EvalError> {
         let q = Vector2::new(s[0], s[1]);
         let qd = Vector2::new(s[2], s[3]);
         let y = Vector2::new(s[4], s[5]);
@@ -101,13 +117,8 @@ impl ClosedLoop {
         let phi = Vector2::new(s[8], s[9]);
         let trig = Trig::new(&q);
         let det = self.links.det_jacobian(&trig);
-        if !(libm::fabs(det) >= SINGULAR_DET) {
-            return Err(SimError::Singular {
-                t,
-                q1: q[0],
-                q2: q[1],
-                det,
-            });
+        if is_singular(det) {
+            return Err(EvalError::Singular { det });
         }
         let x = self.links.forward(&trig);
         let j = self.links.jacobian(&trig);
@@ -116,10 +127,10 @@ impl ClosedLoop {
         let fe = contact_force(&self.params.wall, &x, &xdot);
         // (14), (15)
         let yddot = filter_acceleration(&self.params.impedance, &y, &ydot, &fe);
-        let d = desired(&self.params.trajectory, t);
+        let d = &tt.desired;
         let xt = d.x - y;
         let input = ControlInput {
-            t,
+            decay: tt.decay,
             trig,
             qd,
             x,
@@ -131,12 +142,10 @@ impl ClosedLoop {
             xt_ddot: d.a - yddot,
             phi,
         };
-        let out = self.controller.compute(&input).ok_or(SimError::Singular {
-            t,
-            q1: q[0],
-            q2: q[1],
-            det,
-        })?;
+        let out = self
+            .controller
+            .compute(&input)
+            .ok_or(EvalError::Singular { det })?;
         // (1): M qdd = tau - C qd - G - Fd qd - Fs(qd) - Td - J^T Fe
         let m = self.plant.inertia(&trig);
         let rhs = out.tau
@@ -144,10 +153,7 @@ impl ClosedLoop {
             - self.plant.gravity(&trig)
             - friction_and_disturbance(&self.params.plant, &qd)
             - j.transpose() * fe;
-        let m_inv = inverse2(&m).ok_or_else(|| SimError::Diverged {
-            t,
-            what: "the inertia matrix is singular".into(),
-        })?;
+        let m_inv = inverse2(&m).ok_or(EvalError::InertiaSingular)?;
         let qdd = m_inv * rhs;
         let deriv = [
             qd[0],
@@ -174,6 +180,47 @@ impl ClosedLoop {
                 eta: out.eta,
             },
         ))
+    }
+}
+
+/// The time-dependent terms of one evaluation.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct TimeTerms {
+    /// Time, s.
+    pub t: f64,
+    /// `Xd` and its derivatives at `t`.
+    pub desired: crate::trajectory::Desired,
+    /// `exp(-beta t)`.
+    pub decay: f64,
+}
+
+/// Why one evaluation failed (small and `Copy`, so the hot path returns it cheaply).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum EvalError {
+    /// `|det J| < 1e-6 m^2`.
+    Singular {
+        /// det J, m^2.
+        det: f64,
+    },
+    /// The plant's inertia matrix could not be inverted.
+    InertiaSingular,
+}
+
+impl EvalError {
+    /// The full error, with the time and the pose.
+    pub fn into_sim_error(self, t: f64, s: &State) -> SimError {
+        match self {
+            EvalError::Singular { det } => SimError::Singular {
+                t,
+                q1: s[0],
+                q2: s[1],
+                det,
+            },
+            EvalError::InertiaSingular => SimError::Diverged {
+                t,
+                what: "the inertia matrix is singular".into(),
+            },
+        }
     }
 }
 
@@ -248,17 +295,22 @@ pub fn simulate_with_progress(
     let dt = params.sim.dt;
     let h6 = dt / 6.0;
     let mut samples = Vec::with_capacity(params.samples() as usize);
+    let mut tt = lp.time_terms(0.0);
     for k in 0..n {
         let t = k as f64 * dt;
-        let t_half = (k as f64 + 0.5) * dt;
         let t_next = (k + 1) as f64 * dt;
-        let (k1, out) = lp.eval(t, &s)?;
+        let tt_half = lp.time_terms((k as f64 + 0.5) * dt);
+        let tt_next = lp.time_terms(t_next);
+        let stage =
+            |tt: &TimeTerms, x: &State| lp.eval_at(tt, x).map_err(|e| e.into_sim_error(tt.t, x));
+        let (k1, out) = stage(&tt, &s)?;
         if k % every == 0 {
             samples.push(sample(t, &s, &out));
         }
-        let (k2, _) = lp.eval(t_half, &axpy(&s, 0.5 * dt, &k1))?;
-        let (k3, _) = lp.eval(t_half, &axpy(&s, 0.5 * dt, &k2))?;
-        let (k4, _) = lp.eval(t_next, &axpy(&s, dt, &k3))?;
+        let (k2, _) = stage(&tt_half, &axpy(&s, 0.5 * dt, &k1))?;
+        let (k3, _) = stage(&tt_half, &axpy(&s, 0.5 * dt, &k2))?;
+        let (k4, _) = stage(&tt_next, &axpy(&s, dt, &k3))?;
+        tt = tt_next;
         for i in 0..STATE_LEN {
             s[i] += h6 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
         }
