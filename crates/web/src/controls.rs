@@ -1,0 +1,332 @@
+//! The slider table and the editing of parameters by dotted path (pure logic, tested natively).
+
+use impedance_core::params::{spec, ParamSpec};
+use impedance_core::Params;
+use serde_json::Value;
+
+/// A group of sliders, shown as one panel section.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Group {
+    /// Desired impedance (14).
+    Impedance,
+    /// Controller gains, (47) and (57).
+    Gains,
+    /// The wall.
+    Wall,
+    /// Force reference and actuator limit.
+    Force,
+    /// The controller's estimate of the plant (model mismatch).
+    Estimate,
+    /// Trajectory and integration.
+    Simulation,
+}
+
+impl Group {
+    /// Every group, in display order.
+    pub const ALL: [Group; 6] = [
+        Group::Impedance,
+        Group::Gains,
+        Group::Wall,
+        Group::Force,
+        Group::Estimate,
+        Group::Simulation,
+    ];
+
+    /// The section heading.
+    pub fn title(self) -> &'static str {
+        match self {
+            Group::Impedance => "Desired impedance, eq. (14): Md ÿ + Bd ẏ + Kd y = Fe − F_ref",
+            Group::Gains => "Controller gains, eq. (47) / (57)",
+            Group::Wall => "Environment: the wall Fe1 = k_w (X1 − x_w) + b_w Ẋ1",
+            Group::Force => "Force reference and actuator saturation",
+            Group::Estimate => "Model mismatch: the controller's estimates (true: l1 0.38, l2 0.29, m1 1.4, m2 0.8, g 9.8)",
+            Group::Simulation => "Trajectory and integration",
+        }
+    }
+}
+
+/// One slider: a dotted path (`a.b`, or `a.b[i]` for one axis; a plain path of a pair sets both
+/// axes), its range on the slider (typing a value outside it is allowed within validation).
+#[derive(Clone, Copy, Debug)]
+pub struct Slider {
+    /// Dotted path, as in MODEL.md Section 11, with `[i]` for one element.
+    pub path: &'static str,
+    /// Panel section.
+    pub group: Group,
+    /// Slider minimum.
+    pub min: f64,
+    /// Slider maximum.
+    pub max: f64,
+    /// Slider step.
+    pub step: f64,
+}
+
+const fn s(path: &'static str, group: Group, min: f64, max: f64, step: f64) -> Slider {
+    Slider {
+        path,
+        group,
+        min,
+        max,
+        step,
+    }
+}
+
+/// Every slider of the page. Ranges are wide enough to make the controller fail.
+pub static SLIDERS: &[Slider] = &[
+    s("impedance.mass", Group::Impedance, 0.01, 20.0, 0.01),
+    s("impedance.mass[0]", Group::Impedance, 0.01, 20.0, 0.01),
+    s("impedance.mass[1]", Group::Impedance, 0.01, 20.0, 0.01),
+    s("impedance.damping", Group::Impedance, 0.0, 1000.0, 1.0),
+    s("impedance.damping[0]", Group::Impedance, 0.0, 1000.0, 1.0),
+    s("impedance.damping[1]", Group::Impedance, 0.0, 1000.0, 1.0),
+    s("impedance.stiffness", Group::Impedance, 0.0, 5000.0, 10.0),
+    s(
+        "impedance.stiffness[0]",
+        Group::Impedance,
+        0.0,
+        5000.0,
+        10.0,
+    ),
+    s(
+        "impedance.stiffness[1]",
+        Group::Impedance,
+        0.0,
+        5000.0,
+        10.0,
+    ),
+    s("controller.gamma", Group::Gains, 0.0, 1000.0, 1.0),
+    s("controller.alpha", Group::Gains, 0.0, 2000.0, 1.0),
+    s("controller.rho", Group::Gains, 0.0, 10.0, 0.01),
+    s("controller.lambda", Group::Gains, 0.0, 100.0, 0.1),
+    s("controller.epsilon", Group::Gains, 0.0, 10.0, 0.01),
+    s("controller.beta", Group::Gains, 0.0, 10.0, 0.01),
+    s("controller.eta", Group::Gains, 0.0, 50.0, 0.1),
+    s("controller.adaptation_gain", Group::Gains, 0.0, 50.0, 0.1),
+    s("wall.position", Group::Wall, 0.1, 0.5, 0.001),
+    s("wall.stiffness", Group::Wall, 0.0, 20000.0, 10.0),
+    s("wall.damping", Group::Wall, 0.0, 200.0, 0.5),
+    s("impedance.force_reference", Group::Force, -20.0, 20.0, 0.1),
+    s("controller.torque_limit", Group::Force, 1.0, 2000.0, 1.0),
+    s("estimate.m1", Group::Estimate, 0.0, 5.0, 0.01),
+    s("estimate.m2", Group::Estimate, 0.0, 5.0, 0.01),
+    s("estimate.l1", Group::Estimate, 0.05, 1.0, 0.005),
+    s("estimate.l2", Group::Estimate, 0.05, 1.0, 0.005),
+    s("estimate.g", Group::Estimate, 0.0, 20.0, 0.1),
+    s("trajectory.frequency", Group::Simulation, 0.0, 20.0, 0.1),
+    s("sim.duration", Group::Simulation, 0.5, 20.0, 0.5),
+    s("sim.dt", Group::Simulation, 1e-5, 5e-3, 1e-5),
+];
+
+/// The default torque limit put in when the limit is switched on, N m.
+pub const DEFAULT_TORQUE_LIMIT: f64 = 100.0;
+
+/// Splits `a.b[1]` into `("a.b", Some(1))`.
+pub fn split_index(path: &str) -> (&str, Option<usize>) {
+    if let Some(inner) = path.strip_suffix(']') {
+        if let Some(open) = inner.rfind('[') {
+            if let Ok(i) = inner[open + 1..].parse::<usize>() {
+                return (&inner[..open], Some(i));
+            }
+        }
+    }
+    (path, None)
+}
+
+impl Slider {
+    /// The core's description of the field (symbol, unit, validation range).
+    pub fn spec(&self) -> Option<&'static ParamSpec> {
+        spec(split_index(self.path).0)
+    }
+
+    /// The element index, or `None` for a single number or "both axes".
+    pub fn index(&self) -> Option<usize> {
+        split_index(self.path).1
+    }
+
+    /// Whether this slider sets both elements of a pair together.
+    pub fn is_both(&self) -> bool {
+        self.index().is_none()
+            && self
+                .spec()
+                .is_some_and(|s| (s.get)(&Params::default()).1 == 2)
+    }
+
+    /// A DOM id for the range input.
+    pub fn id(&self) -> String {
+        format!("p-{}", self.path.replace(['.', '[', ']'], "-"))
+    }
+
+    /// The value shown: the element, or element 0 for "both axes"; `None` for an off torque limit.
+    pub fn value(&self, p: &Params) -> Option<f64> {
+        let base = split_index(self.path).0;
+        match (self.index(), self.is_both()) {
+            (None, true) => p.number(&format!("{base}[0]")),
+            _ => p.number(self.path),
+        }
+    }
+
+    /// The label text: symbol, meaning, axis and unit, e.g. `"Kd (x axis): desired impedance
+    /// stiffness per axis [N/m]"`.
+    pub fn label(&self) -> String {
+        let Some(spec) = self.spec() else {
+            return self.path.to_string();
+        };
+        let axis = match (self.index(), self.is_both()) {
+            (Some(0), _) => " (x axis)",
+            (Some(_), _) => " (y axis)",
+            (None, true) => " (both axes)",
+            _ => "",
+        };
+        let unit = if spec.unit.is_empty() {
+            String::from(" [dimensionless]")
+        } else {
+            format!(" [{}]", spec.unit)
+        };
+        format!(
+            "{}{}: {}{}",
+            pretty_symbol(spec.symbol),
+            axis,
+            spec.description,
+            unit
+        )
+    }
+
+    /// The unit, or an empty string.
+    pub fn unit(&self) -> &'static str {
+        self.spec().map_or("", |s| s.unit)
+    }
+
+    /// The JSON value that sets this slider's field to `v`.
+    pub fn json_value(&self, v: f64) -> Value {
+        let n = serde_json::Number::from_f64(v).map_or(Value::Null, Value::Number);
+        if self.is_both() {
+            Value::Array(vec![n.clone(), n])
+        } else {
+            n
+        }
+    }
+}
+
+/// Greek letters for the paper's symbols (plain text from the core).
+pub fn pretty_symbol(symbol: &str) -> String {
+    let table = [
+        ("Gamma_phi", "Γφ"),
+        ("gamma", "γ"),
+        ("alpha", "α"),
+        ("rho", "ρ"),
+        ("epsilon", "ε"),
+        ("lambda", "λ"),
+        ("beta", "β"),
+        ("eta", "η"),
+        ("tau_max", "τ_max"),
+        ("phi^(0)", "φ̂(0)"),
+    ];
+    for (from, to) in table {
+        if symbol == from {
+            return to.to_string();
+        }
+    }
+    symbol.to_string()
+}
+
+/// Formats a number for an input box: shortest round-trip form, no trailing `.0`.
+pub fn format_number(v: f64) -> String {
+    let s = format!("{v}");
+    s.strip_suffix(".0").map(str::to_string).unwrap_or(s)
+}
+
+/// Sets the field at a dotted path (with an optional `[i]`) to a JSON value and returns the
+/// validated parameters, or a message saying what is wrong. The input is never trusted.
+pub fn apply(p: &Params, path: &str, value: Value) -> Result<Params, String> {
+    let mut tree = serde_json::to_value(p).map_err(|e| e.to_string())?;
+    let (base, index) = split_index(path);
+    let mut node = &mut tree;
+    for key in base.split('.') {
+        node = node
+            .as_object_mut()
+            .and_then(|o| o.get_mut(key))
+            .ok_or_else(|| format!("unknown parameter `{path}`"))?;
+    }
+    if let Some(i) = index {
+        node = node
+            .as_array_mut()
+            .and_then(|a| a.get_mut(i))
+            .ok_or_else(|| format!("unknown parameter `{path}`"))?;
+    }
+    if node.is_object() {
+        return Err(format!("`{path}` is a group, not a value"));
+    }
+    *node = value;
+    let params: Params = serde_json::from_value(tree).map_err(|e| format!("`{path}`: {e}"))?;
+    params.validate().map_err(|e| e.to_string())?;
+    Ok(params)
+}
+
+/// Parses the text of a number box: a finite number, else a message.
+pub fn parse_number(text: &str) -> Result<f64, String> {
+    let t = text.trim();
+    match t.parse::<f64>() {
+        Ok(v) if v.is_finite() => Ok(v),
+        _ => Err(format!(
+            "`{}` is not a number",
+            t.chars().take(40).collect::<String>()
+        )),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use impedance_core::Scenario;
+
+    #[test]
+    fn every_slider_names_a_numeric_field() {
+        let p = Params::preset(Scenario::Paper3);
+        for s in SLIDERS {
+            assert!(s.spec().is_some(), "{}", s.path);
+            if s.path != "controller.torque_limit" {
+                assert!(s.value(&p).is_some(), "{}", s.path);
+            }
+            assert!(s.min < s.max);
+            assert!(!s.label().is_empty());
+        }
+    }
+
+    #[test]
+    fn both_axes_and_one_axis() {
+        let p = Params::default();
+        let both = SLIDERS
+            .iter()
+            .find(|s| s.path == "impedance.stiffness")
+            .unwrap();
+        assert!(both.is_both());
+        let q = apply(&p, both.path, both.json_value(300.0)).unwrap();
+        assert_eq!(q.impedance.stiffness, [300.0, 300.0]);
+        let one = SLIDERS
+            .iter()
+            .find(|s| s.path == "impedance.stiffness[1]")
+            .unwrap();
+        assert!(!one.is_both());
+        let r = apply(&q, one.path, one.json_value(50.0)).unwrap();
+        assert_eq!(r.impedance.stiffness, [300.0, 50.0]);
+        assert!(one.label().contains("Kd (y axis)"));
+        assert!(one.label().contains("N/m"));
+    }
+
+    #[test]
+    fn apply_rejects_bad_values() {
+        let p = Params::default();
+        assert!(apply(&p, "controller.gamma", Value::String("<b>".into())).is_err());
+        assert!(apply(&p, "controller.gamma", serde_json::json!(-1.0)).is_err());
+        assert!(apply(&p, "controller.nope", serde_json::json!(1.0)).is_err());
+        assert!(apply(&p, "controller", serde_json::json!(1.0)).is_err());
+        assert!(apply(&p, "impedance.stiffness[5]", serde_json::json!(1.0)).is_err());
+        let q = apply(&p, "controller.torque_limit", Value::Null).unwrap();
+        assert_eq!(q.controller.torque_limit, None);
+        assert_eq!(parse_number(" 40 "), Ok(40.0));
+        assert!(parse_number("1e999").is_err());
+        assert!(parse_number("abc").is_err());
+        assert_eq!(format_number(100.0), "100");
+        assert_eq!(format_number(0.01), "0.01");
+    }
+}

@@ -1,0 +1,94 @@
+//! Downsampling a series to a plot's width without losing its peaks: per pixel column, keep the
+//! minimum and the maximum sample (in the order they occur), so a spike one sample wide survives.
+
+/// Reduces `(xs[i], ys[i])` to at most two points per column of `columns` equal columns spanning
+/// `[x0, x1]`. Each kept point is an original sample (peaks keep their exact position and value).
+/// Non-finite samples are skipped. Short series (at most two points per column) are returned whole.
+pub fn min_max(xs: &[f64], ys: &[f64], x0: f64, x1: f64, columns: usize) -> Vec<(f64, f64)> {
+    let n = xs.len().min(ys.len());
+    let finite = |i: usize| xs[i].is_finite() && ys[i].is_finite();
+    if n <= 2 * columns.max(1) || columns == 0 || !(x1 > x0) {
+        return (0..n)
+            .filter(|&i| finite(i))
+            .map(|i| (xs[i], ys[i]))
+            .collect();
+    }
+    let width = (x1 - x0) / columns as f64;
+    let mut out = Vec::with_capacity(2 * columns + 2);
+    // The current column and the indices of its minimum and maximum.
+    let mut current: Option<(i64, usize, usize)> = None;
+    let flush = |out: &mut Vec<(f64, f64)>, lo: usize, hi: usize| {
+        let (a, b) = if lo <= hi { (lo, hi) } else { (hi, lo) };
+        out.push((xs[a], ys[a]));
+        if b != a {
+            out.push((xs[b], ys[b]));
+        }
+    };
+    for i in 0..n {
+        if !finite(i) {
+            continue;
+        }
+        let col = ((xs[i] - x0) / width).floor() as i64;
+        match current {
+            Some((c, lo, hi)) if c == col => {
+                let lo = if ys[i] < ys[lo] { i } else { lo };
+                let hi = if ys[i] > ys[hi] { i } else { hi };
+                current = Some((c, lo, hi));
+            }
+            Some((_, lo, hi)) => {
+                flush(&mut out, lo, hi);
+                current = Some((col, i, i));
+            }
+            None => current = Some((col, i, i)),
+        }
+    }
+    if let Some((_, lo, hi)) = current {
+        flush(&mut out, lo, hi);
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn short_series_are_kept_whole() {
+        let xs = [0.0, 1.0, 2.0];
+        let ys = [1.0, 2.0, 3.0];
+        assert_eq!(min_max(&xs, &ys, 0.0, 2.0, 10).len(), 3);
+    }
+
+    #[test]
+    fn keeps_a_one_sample_spike() {
+        let n = 10_001;
+        let xs: Vec<f64> = (0..n).map(|i| i as f64 * 1e-3).collect();
+        let mut ys = vec![0.0; n];
+        ys[4321] = 1234.5;
+        ys[777] = -99.0;
+        let out = min_max(&xs, &ys, 0.0, 10.0, 300);
+        assert!(out.len() <= 600);
+        assert!(out.iter().any(|&(x, y)| y == 1234.5 && x == xs[4321]));
+        assert!(out.iter().any(|&(_, y)| y == -99.0));
+    }
+
+    #[test]
+    fn points_stay_in_time_order() {
+        let n = 5000;
+        let xs: Vec<f64> = (0..n).map(|i| i as f64).collect();
+        let ys: Vec<f64> = (0..n).map(|i| ((i * 7919) % 113) as f64).collect();
+        let out = min_max(&xs, &ys, 0.0, n as f64, 100);
+        assert!(out.windows(2).all(|w| w[0].0 < w[1].0));
+        let max = ys.iter().cloned().fold(f64::MIN, f64::max);
+        assert!(out.iter().any(|&(_, y)| y == max));
+    }
+
+    #[test]
+    fn skips_non_finite() {
+        let xs: Vec<f64> = (0..1000).map(|i| i as f64).collect();
+        let mut ys = vec![1.0; 1000];
+        ys[10] = f64::NAN;
+        let out = min_max(&xs, &ys, 0.0, 1000.0, 10);
+        assert!(out.iter().all(|p| p.1.is_finite()));
+    }
+}

@@ -1,0 +1,238 @@
+//! The page's URL query: every parameter under its dotted name (MODEL.md Section 11), values
+//! parsed like the CLI's `--set` (JSON, else a string). Reading never fails: a bad field gives a
+//! message and keeps that field's default.
+
+use impedance_core::{Params, ParamsBuilder};
+use serde_json::Value;
+
+/// Decodes `application/x-www-form-urlencoded` text (`+` is a space, `%XX` a byte). Invalid
+/// escapes are kept as written; invalid UTF-8 is replaced.
+pub fn percent_decode(s: &str) -> String {
+    let b = s.as_bytes();
+    let mut out = Vec::with_capacity(b.len());
+    let mut i = 0;
+    while i < b.len() {
+        match b[i] {
+            b'+' => out.push(b' '),
+            b'%' if i + 2 < b.len() => {
+                let hex = std::str::from_utf8(&b[i + 1..i + 3]).ok();
+                match hex.and_then(|h| u8::from_str_radix(h, 16).ok()) {
+                    Some(v) => {
+                        out.push(v);
+                        i += 2;
+                    }
+                    None => out.push(b'%'),
+                }
+            }
+            c => out.push(c),
+        }
+        i += 1;
+    }
+    String::from_utf8_lossy(&out).into_owned()
+}
+
+/// Encodes a query component, keeping `[`, `]`, `,` and `:` readable.
+pub fn percent_encode(s: &str) -> String {
+    let mut out = String::with_capacity(s.len());
+    for &c in s.as_bytes() {
+        if c.is_ascii_alphanumeric() || b"-._~[],:".contains(&c) {
+            out.push(c as char);
+        } else {
+            out.push_str(&format!("%{c:02X}"));
+        }
+    }
+    out
+}
+
+/// Splits a query (with or without its leading `?`) into decoded `(name, value)` pairs.
+pub fn pairs(query: &str) -> Vec<(String, String)> {
+    query
+        .trim_start_matches('?')
+        .split('&')
+        .filter(|p| !p.is_empty())
+        .map(|p| match p.split_once('=') {
+            Some((k, v)) => (percent_decode(k), percent_decode(v)),
+            None => (percent_decode(p), String::new()),
+        })
+        .collect()
+}
+
+fn short(s: &str) -> String {
+    let mut t: String = s.chars().take(60).collect();
+    if s.chars().count() > 60 {
+        t.push('…');
+    }
+    t
+}
+
+/// Reads the parameters from decoded query pairs. Returns the parameters (always valid) and one
+/// message per field that could not be used (that field keeps its preset value).
+pub fn read(pairs: &[(String, String)]) -> (Params, Vec<String>) {
+    let mut messages = Vec::new();
+    let mut builder = ParamsBuilder::new();
+    // The scenario first: it selects the preset the other fields override.
+    for (k, v) in pairs.iter().filter(|(k, _)| k == "scenario") {
+        let mut b = builder.clone();
+        match b.set(k, v).and_then(|_| b.build()) {
+            Ok(_) => builder = b,
+            Err(e) => messages.push(format!(
+                "URL: scenario = `{}` ignored ({e}); using paper-1",
+                short(v)
+            )),
+        }
+    }
+    for (k, v) in pairs.iter().filter(|(k, _)| k != "scenario") {
+        let mut b = builder.clone();
+        let default = builder
+            .build()
+            .ok()
+            .and_then(|p| default_text(&p, k))
+            .unwrap_or_else(|| "the preset's".into());
+        match b.set(k, v).and_then(|_| b.build()) {
+            Ok(_) => builder = b,
+            Err(e) => messages.push(format!(
+                "URL: {} = `{}` ignored ({e}); using {default}",
+                short(k),
+                short(v)
+            )),
+        }
+    }
+    let params = builder.build().unwrap_or_default();
+    (params, messages)
+}
+
+fn default_text(p: &Params, path: &str) -> Option<String> {
+    let tree = serde_json::to_value(p).ok()?;
+    let (base, index) = crate::controls::split_index(path);
+    let mut node = &tree;
+    for k in base.split('.') {
+        node = node.get(k)?;
+    }
+    if let Some(i) = index {
+        node = node.get(i)?;
+    }
+    Some(format!("the default {}", short(&value_text(node))))
+}
+
+/// A leaf value as written in the query: strings without quotes, everything else as JSON.
+fn value_text(v: &Value) -> String {
+    match v {
+        Value::String(s) => s.clone(),
+        other => other.to_string(),
+    }
+}
+
+fn leaves(prefix: &str, v: &Value, out: &mut Vec<(String, Value)>) {
+    match v {
+        Value::Object(map) => {
+            for (k, child) in map {
+                let p = if prefix.is_empty() {
+                    k.clone()
+                } else {
+                    format!("{prefix}.{k}")
+                };
+                leaves(&p, child, out);
+            }
+        }
+        leaf => out.push((prefix.to_string(), leaf.clone())),
+    }
+}
+
+/// The query that reproduces `p`: the scenario, then every field that differs from its preset.
+pub fn write(p: &Params) -> String {
+    let preset = Params::preset(p.scenario);
+    let mut now = Vec::new();
+    let mut base = Vec::new();
+    if let (Ok(a), Ok(b)) = (serde_json::to_value(p), serde_json::to_value(&preset)) {
+        leaves("", &a, &mut now);
+        leaves("", &b, &mut base);
+    }
+    let mut out = format!("scenario={}", p.scenario.name());
+    for ((path, v), (_, d)) in now.iter().zip(base.iter()) {
+        if path == "scenario" || v == d {
+            continue;
+        }
+        out.push('&');
+        out.push_str(&percent_encode(path));
+        out.push('=');
+        out.push_str(&percent_encode(&value_text(v)));
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use impedance_core::Scenario;
+
+    fn read_str(q: &str) -> (Params, Vec<String>) {
+        read(&pairs(q))
+    }
+
+    #[test]
+    fn reads_the_issue_example() {
+        let (p, m) = read_str(
+            "?scenario=paper-3&controller.gamma=40&impedance.stiffness=[300,300]&controller.torque_limit=null",
+        );
+        assert!(m.is_empty(), "{m:?}");
+        assert_eq!(p.scenario, Scenario::Paper3);
+        assert_eq!(p.controller.gamma, 40.0);
+        assert_eq!(p.impedance.stiffness, [300.0, 300.0]);
+        assert_eq!(p.controller.torque_limit, None);
+        assert!(p.wall.enabled);
+    }
+
+    #[test]
+    fn encoded_values_and_single_elements() {
+        let (p, m) = read_str(
+            "impedance.stiffness%5B1%5D=50&controller.kind=adaptive&impedance.damping=%5B1%2C2%5D",
+        );
+        assert!(m.is_empty(), "{m:?}");
+        assert_eq!(p.impedance.stiffness, [100.0, 50.0]);
+        assert_eq!(p.impedance.damping, [1.0, 2.0]);
+        assert_eq!(
+            p.controller.kind,
+            impedance_core::params::ControllerKind::Adaptive
+        );
+    }
+
+    #[test]
+    fn bad_values_give_messages_and_defaults() {
+        let (p, m) = read_str(
+            "scenario=paper-9&controller.gamma=%3Cscript%3Ealert(1)%3C/script%3E&controller.alpha=-5&nope.x=1&controller.rho=0.2&sim.dt=1e-9&%ZZ=1",
+        );
+        assert_eq!(p.scenario, Scenario::Paper1);
+        assert_eq!(p.controller.gamma, 100.0);
+        assert_eq!(p.controller.alpha, 250.0);
+        assert_eq!(p.controller.rho, 0.2);
+        assert_eq!(p.sim.dt, 1e-4);
+        assert_eq!(m.len(), 6, "{m:?}");
+        assert!(m[1].contains("controller.gamma"));
+        assert!(m[1].contains("the default 100"));
+    }
+
+    #[test]
+    fn write_then_read_round_trips() {
+        let mut p = Params::preset(Scenario::Paper4);
+        p.controller.gamma = 40.0;
+        p.impedance.stiffness = [300.0, 20.0];
+        p.controller.torque_limit = Some(55.5);
+        p.controller.force_map = impedance_core::params::ForceMap::Inverse;
+        let q = write(&p);
+        assert!(q.starts_with("scenario=paper-4&"));
+        assert!(q.contains("controller.gamma=40.0"));
+        assert!(q.contains("impedance.stiffness=[300.0,20.0]"));
+        let (r, m) = read_str(&q);
+        assert!(m.is_empty(), "{m:?}");
+        assert_eq!(r, p);
+        assert_eq!(write(&Params::preset(Scenario::Paper2)), "scenario=paper-2");
+    }
+
+    #[test]
+    fn decoding_is_total() {
+        assert_eq!(percent_decode("a+b%20c%"), "a b c%");
+        assert_eq!(percent_decode("%E2%9C%93"), "✓");
+        assert_eq!(percent_decode("%zz%4"), "%zz%4");
+        assert_eq!(percent_encode("a b<"), "a%20b%3C");
+    }
+}
