@@ -1,1 +1,109 @@
-fn main() {}
+//! `impedance-lab`: the command-line tool of Impedance Lab.
+//!
+//! - `run`: one simulation, its CSV and metrics (MODEL.md Sections 11 and 12);
+//! - `params`: every parameter with its unit, default, range and meaning;
+//! - `reproduce`: the paper's four simulations, a report beside the paper's figures, PNG plots,
+//!   and the README's reproduction table.
+//!
+//! Every error goes to stderr with a non-zero exit status and says what was wrong and where.
+
+mod params_cmd;
+mod plot;
+mod progress;
+mod report;
+mod reproduce;
+mod run_cmd;
+
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+use clap::{Parser, Subcommand};
+
+/// Robust impedance control of a two-link arm: simulate, list parameters, reproduce the paper.
+#[derive(Debug, Parser)]
+#[command(name = "impedance-lab", version, about, long_about = None)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+/// Where the parameters of a run come from, in this order: the scenario, the file, each --set.
+#[derive(Debug, clap::Args)]
+pub struct ParamSource {
+    /// The preset: paper-1, paper-2, paper-3 or paper-4 (a `scenario` in the file or a --set
+    /// overrides it).
+    #[arg(long, short = 's', value_name = "NAME", default_value = "paper-1")]
+    pub scenario: String,
+    /// A JSON parameter file (nested as MODEL.md Section 11), applied over the scenario.
+    #[arg(long, short = 'p', value_name = "FILE")]
+    pub params: Option<PathBuf>,
+    /// Override one field by its dotted path; VALUE is JSON, or else a string. Repeatable,
+    /// applied in order: `--set controller.gamma=40 --set impedance.stiffness=[300,300]`.
+    #[arg(long = "set", value_name = "PATH=VALUE")]
+    pub sets: Vec<String>,
+}
+
+#[derive(Debug, Subcommand)]
+enum Command {
+    /// Run one simulation; prints the metrics JSON unless --csv or --metrics is given.
+    Run {
+        #[command(flatten)]
+        source: ParamSource,
+        /// Write the recorded samples as CSV (`-` = stdout).
+        #[arg(long, value_name = "FILE")]
+        csv: Option<String>,
+        /// Write the metrics JSON (`-` = stdout).
+        #[arg(long, value_name = "FILE")]
+        metrics: Option<String>,
+        /// Also write the parameters actually used, as JSON (`-` = stdout).
+        #[arg(long, value_name = "FILE")]
+        dump_params: Option<String>,
+    },
+    /// List every parameter: unit, default of the scenario, allowed range, meaning.
+    Params {
+        /// The scenario whose defaults are shown.
+        #[arg(long, short = 's', value_name = "NAME", default_value = "paper-1")]
+        scenario: String,
+        /// Machine-readable JSON instead of a table.
+        #[arg(long)]
+        json: bool,
+    },
+    /// Run the paper's four simulations and write a report, CSVs, metrics and PNG plots.
+    Reproduce {
+        /// The output directory (created if missing).
+        #[arg(long, value_name = "DIR")]
+        out: Option<PathBuf>,
+        /// Replace the block between `<!-- reproduce:begin -->` and `<!-- reproduce:end -->`
+        /// in FILE with the reproduction table.
+        #[arg(long, value_name = "FILE")]
+        readme: Option<PathBuf>,
+        /// Exit non-zero if FILE's reproduction block is not the current table (for CI).
+        #[arg(long, value_name = "FILE")]
+        check_readme: Option<PathBuf>,
+    },
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    let result = match cli.command {
+        Command::Run {
+            source,
+            csv,
+            metrics,
+            dump_params,
+        } => run_cmd::run(&source, csv.as_deref(), metrics.as_deref(), dump_params.as_deref()),
+        Command::Params { scenario, json } => params_cmd::params(&scenario, json),
+        Command::Reproduce {
+            out,
+            readme,
+            check_readme,
+        } => reproduce::reproduce(out.as_deref(), readme.as_deref(), check_readme.as_deref()),
+    };
+    match result {
+        Ok(code) => code,
+        Err(e) => {
+            eprintln!("error: {e:#}");
+            ExitCode::from(2)
+        }
+    }
+}

@@ -1,0 +1,133 @@
+//! `impedance-lab params`: every parameter with its unit, default, allowed range and meaning.
+
+use std::process::ExitCode;
+
+use anyhow::{Context, Result};
+use impedance_core::params::{CHOICES, SPECS};
+use impedance_core::{Params, Scenario};
+use serde_json::{json, Value};
+
+/// The value at a dotted path of the serialised parameters.
+fn lookup<'a>(tree: &'a Value, path: &str) -> Option<&'a Value> {
+    path.split('.').try_fold(tree, |node, key| node.get(key))
+}
+
+/// A default as shown in the table: numbers and pairs in JSON, strings without quotes.
+fn shown(v: Option<&Value>) -> String {
+    match v {
+        Some(Value::String(s)) => s.clone(),
+        Some(v) => v.to_string(),
+        None => "?".into(),
+    }
+}
+
+/// One row of the listing.
+struct Row {
+    path: String,
+    unit: String,
+    default: String,
+    allowed: String,
+    meaning: String,
+}
+
+/// `impedance-lab params`.
+pub fn params(scenario: &str, as_json: bool) -> Result<ExitCode> {
+    let sc = Scenario::from_name(scenario).with_context(|| format!("--scenario {scenario}"))?;
+    let p = Params::preset(sc);
+    let tree = serde_json::to_value(&p).context("serialising the preset")?;
+    if as_json {
+        let numeric: Vec<Value> = SPECS
+            .iter()
+            .map(|s| {
+                json!({
+                    "path": s.path,
+                    "symbol": s.symbol,
+                    "unit": s.unit,
+                    "default": lookup(&tree, s.path).cloned().unwrap_or(Value::Null),
+                    "min": s.range.min,
+                    "min_exclusive": s.range.min_exclusive,
+                    "max": s.range.max,
+                    "description": s.description,
+                })
+            })
+            .collect();
+        let choices: Vec<Value> = CHOICES
+            .iter()
+            .map(|c| {
+                json!({
+                    "path": c.path,
+                    "values": c.values,
+                    "default": lookup(&tree, c.path).cloned().unwrap_or(Value::Null),
+                    "description": c.description,
+                })
+            })
+            .collect();
+        let doc = json!({ "scenario": sc.name(), "numeric": numeric, "choices": choices });
+        let text = serde_json::to_string_pretty(&doc).context("serialising the listing")?;
+        println!("{text}");
+        return Ok(ExitCode::SUCCESS);
+    }
+    let mut rows = vec![Row {
+        path: "PARAMETER".into(),
+        unit: "UNIT".into(),
+        default: format!("DEFAULT ({})", sc.name()),
+        allowed: "ALLOWED".into(),
+        meaning: "MEANING".into(),
+    }];
+    for c in CHOICES {
+        rows.push(Row {
+            path: c.path.into(),
+            unit: "-".into(),
+            default: shown(lookup(&tree, c.path)),
+            allowed: c.values.join(" | "),
+            meaning: c.description.into(),
+        });
+    }
+    for s in SPECS {
+        let pair = matches!(lookup(&tree, s.path), Some(Value::Array(_)));
+        let nullable = s.path == "controller.torque_limit";
+        let mut allowed = s.range.to_string();
+        if pair {
+            allowed.push_str(" each");
+        }
+        if nullable {
+            allowed.push_str(" or null");
+        }
+        rows.push(Row {
+            path: s.path.into(),
+            unit: if s.unit.is_empty() { "-".into() } else { s.unit.into() },
+            default: shown(lookup(&tree, s.path)),
+            allowed,
+            meaning: format!("{} ({})", s.description, s.symbol),
+        });
+    }
+    let w = |f: fn(&Row) -> &str| rows.iter().map(|r| f(r).chars().count()).max().unwrap_or(0);
+    let (wp, wu, wd, wa) = (
+        w(|r| &r.path),
+        w(|r| &r.unit),
+        w(|r| &r.default),
+        w(|r| &r.allowed),
+    );
+    let mut out = String::new();
+    for (i, r) in rows.iter().enumerate() {
+        out.push_str(&format!(
+            "{:<wp$}  {:<wu$}  {:<wd$}  {:<wa$}  {}\n",
+            r.path, r.unit, r.default, r.allowed, r.meaning
+        ));
+        if i == 0 {
+            out.push_str(&format!(
+                "{}  {}  {}  {}  {}\n",
+                "-".repeat(wp),
+                "-".repeat(wu),
+                "-".repeat(wd),
+                "-".repeat(wa),
+                "-".repeat(7)
+            ));
+        }
+    }
+    out.push_str(
+        "\nSet any of them with `run --set PATH=VALUE` (VALUE is JSON, else a string; `PATH[i]` sets one element of a pair),\nor in a JSON file given with `run --params FILE`, nested as the dotted names.\n",
+    );
+    print!("{out}");
+    Ok(ExitCode::SUCCESS)
+}

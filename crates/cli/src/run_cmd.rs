@@ -1,0 +1,98 @@
+//! `impedance-lab run`: one simulation, its CSV and its metrics.
+
+use std::fs;
+use std::io::Write;
+use std::path::Path;
+use std::process::ExitCode;
+
+use anyhow::{bail, Context, Result};
+use impedance_core::{simulate_with_progress, Metrics, Params, ParamsBuilder, Run};
+
+use crate::progress;
+use crate::ParamSource;
+
+/// Builds the parameters: the scenario, then the file, then each `--set` in order.
+pub fn build_params(src: &ParamSource) -> Result<Params> {
+    let mut b = ParamsBuilder::new();
+    b.set_value("scenario", serde_json::Value::String(src.scenario.clone()))
+        .with_context(|| format!("--scenario {}", src.scenario))?;
+    if let Some(path) = &src.params {
+        let text = fs::read_to_string(path)
+            .with_context(|| format!("cannot read the params file {}", path.display()))?;
+        b.merge_json_str(&text)
+            .with_context(|| format!("in the params file {}", path.display()))?;
+    }
+    for s in &src.sets {
+        let Some((path, value)) = s.split_once('=') else {
+            bail!("--set `{s}`: expected PATH=VALUE, e.g. --set controller.gamma=40");
+        };
+        b.set(path.trim(), value.trim())
+            .with_context(|| format!("--set `{s}`"))?;
+    }
+    b.build().context("invalid parameters")
+}
+
+/// Runs one simulation with a progress bar on stderr.
+pub fn simulate(params: &Params, label: &str) -> Result<Run> {
+    let pb = progress::bar(progress::TICKS_PER_RUN, label);
+    let run = simulate_with_progress(params, |f| {
+        pb.set_position((f * progress::TICKS_PER_RUN as f64) as u64);
+        true
+    });
+    pb.finish_and_clear();
+    run.with_context(|| format!("{label}: the simulation failed"))
+}
+
+/// Writes `text` to `dest` (`-` = stdout).
+pub fn write_out(dest: &str, text: &str) -> Result<()> {
+    if dest == "-" {
+        let mut out = std::io::stdout().lock();
+        out.write_all(text.as_bytes())
+            .and_then(|()| out.flush())
+            .context("writing to stdout")?;
+    } else {
+        let path = Path::new(dest);
+        fs::write(path, text).with_context(|| format!("cannot write {}", path.display()))?;
+    }
+    Ok(())
+}
+
+/// The metrics JSON with a final newline.
+pub fn metrics_json(m: &Metrics) -> String {
+    let mut s = m.to_json();
+    s.push('\n');
+    s
+}
+
+/// `impedance-lab run`.
+pub fn run(
+    src: &ParamSource,
+    csv: Option<&str>,
+    metrics: Option<&str>,
+    dump_params: Option<&str>,
+) -> Result<ExitCode> {
+    let stdout_uses = [csv, metrics, dump_params]
+        .iter()
+        .filter(|d| **d == Some("-"))
+        .count();
+    if stdout_uses > 1 {
+        bail!("only one of --csv, --metrics and --dump-params can be `-` (stdout)");
+    }
+    let params = build_params(src)?;
+    let run = simulate(&params, params.scenario.name())?;
+    let m = Metrics::of(&run);
+    if let Some(d) = dump_params {
+        let mut text = params.to_json();
+        text.push('\n');
+        write_out(d, &text)?;
+    }
+    if let Some(d) = csv {
+        write_out(d, &run.to_csv())?;
+    }
+    match metrics {
+        Some(d) => write_out(d, &metrics_json(&m))?,
+        None if csv.is_none() => write_out("-", &metrics_json(&m))?,
+        None => {}
+    }
+    Ok(ExitCode::SUCCESS)
+}
