@@ -101,7 +101,7 @@ fn inverse_kinematics_round_trip_both_elbows() {
         let l = links(&mut rng);
         let (rmin, rmax) = ((l.l1 - l.l2).abs(), l.l1 + l.l2);
         let r = rng.range(rmin + 1e-3 * rmax, rmax * (1.0 - 1e-3));
-        let a = rng.range(-3.14, 3.14);
+        let a = rng.range(-core::f64::consts::PI, core::f64::consts::PI);
         let x = [r * a.cos(), r * a.sin()];
         for elbow in [Elbow::Up, Elbow::Down] {
             let q = l.inverse(x, elbow).expect("reachable");

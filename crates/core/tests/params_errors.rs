@@ -111,10 +111,12 @@ fn unknown_scenario() {
     }
 }
 
+type Setter = Box<dyn Fn(&mut Params)>;
+
 #[wasm_bindgen_test(unsupported = test)]
 fn non_finite_values_in_code_are_not_finite() {
     // NaN and infinity cannot be written in JSON; Params built in code can hold them.
-    let cases: Vec<(Box<dyn Fn(&mut Params)>, &str)> = vec![
+    let cases: Vec<(Setter, &str)> = vec![
         (
             Box::new(|p| p.controller.gamma = f64::NAN),
             "controller.gamma",
