@@ -2,8 +2,9 @@
 //! `simulate` never panics, and gives either a run whose samples are all finite, or a reported
 //! error of the run itself (singular pose, divergence), never a parameter error.
 //!
-//! Natively with proptest; on wasm32 (where proptest's OS randomness is not available) as a seeded
-//! deterministic sweep through the same generator.
+//! Three ways through the same generator: proptest's macro with random seeds (natively), proptest's
+//! runner with a fixed seed (on every target: on wasm32 proptest is built without `std`, so without
+//! getrandom), and a hand-written seeded sweep (every target).
 
 #[cfg(all(target_arch = "wasm32", feature = "browser-tests"))]
 wasm_bindgen_test::wasm_bindgen_test_configure!(run_in_browser);
@@ -53,6 +54,25 @@ fn seeded_sweep_of_random_valid_parameters() {
     }
     // The sweep must exercise the finite-run branch, not only errors.
     assert!(ok > 50, "only {ok} of 150 runs finished");
+}
+
+/// proptest's runner with a fixed seed: the same cases on every target, wasm32 included.
+#[wasm_bindgen_test(unsupported = test)]
+fn proptest_seeded_runner_on_every_target() {
+    use proptest::test_runner::{Config, RngAlgorithm, TestCaseError, TestRng, TestRunner};
+    let mut runner = TestRunner::new_with_rng(
+        Config::with_cases(128),
+        TestRng::deterministic_rng(RngAlgorithm::ChaCha),
+    );
+    let strategy = proptest::collection::vec(0.0f64..1.0, 48);
+    let result = runner.run(&strategy, |u| {
+        let mut it = u.into_iter();
+        let p = random_params(|| it.next().unwrap_or(0.5));
+        run_case(&p).map_err(|m| TestCaseError::fail(format!("{m}\n{}", p.to_json())))
+    });
+    if let Err(e) = result {
+        panic!("{e}");
+    }
 }
 
 #[cfg(not(target_arch = "wasm32"))]
