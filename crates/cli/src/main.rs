@@ -91,7 +91,12 @@ fn main() -> ExitCode {
             csv,
             metrics,
             dump_params,
-        } => run_cmd::run(&source, csv.as_deref(), metrics.as_deref(), dump_params.as_deref()),
+        } => run_cmd::run(
+            &source,
+            csv.as_deref(),
+            metrics.as_deref(),
+            dump_params.as_deref(),
+        ),
         Command::Params { scenario, json } => params_cmd::params(&scenario, json),
         Command::Reproduce {
             out,

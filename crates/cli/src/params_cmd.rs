@@ -95,7 +95,11 @@ pub fn params(scenario: &str, as_json: bool) -> Result<ExitCode> {
         }
         rows.push(Row {
             path: s.path.into(),
-            unit: if s.unit.is_empty() { "-".into() } else { s.unit.into() },
+            unit: if s.unit.is_empty() {
+                "-".into()
+            } else {
+                s.unit.into()
+            },
             default: shown(lookup(&tree, s.path)),
             allowed,
             meaning: format!("{} ({})", s.description, s.symbol),

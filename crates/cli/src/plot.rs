@@ -154,7 +154,11 @@ impl Ranged for TickedAxis {
 
     fn map(&self, value: &f64, limit: (i32, i32)) -> i32 {
         let span = self.hi - self.lo;
-        let frac = if span == 0.0 { 0.5 } else { (value - self.lo) / span };
+        let frac = if span == 0.0 {
+            0.5
+        } else {
+            (value - self.lo) / span
+        };
         let px = f64::from(limit.0) + frac * f64::from(limit.1 - limit.0);
         px.clamp(-1e6, 1e6).round() as i32
     }
@@ -190,7 +194,8 @@ fn nice_ticks(lo: f64, hi: f64, n: usize) -> Vec<f64> {
 /// Tick values of a symlog axis: 0 and the signed powers of ten within the range.
 fn symlog_ticks(lo: f64, hi: f64, c: f64) -> Vec<f64> {
     let mut t = vec![0.0];
-    let mut p = c;
+    // Start one decade above the linear threshold: +-c would crowd the 0 tick.
+    let mut p = 10.0 * c;
     while p <= 1e9 {
         for v in [p, -p] {
             if v >= lo && v <= hi {
@@ -215,6 +220,20 @@ fn tick_label(v: f64, step: f64) -> String {
         })
         .unwrap_or(6);
     format!("{v:.decimals$}")
+}
+
+/// Widens `(lo, hi)` on the side of the legend, so that the legend box does not hide the data.
+pub fn legend_room(lo: f64, hi: f64, legend: &SeriesLabelPosition) -> (f64, f64) {
+    let room = 0.3 * (hi - lo);
+    match legend {
+        SeriesLabelPosition::UpperLeft
+        | SeriesLabelPosition::UpperMiddle
+        | SeriesLabelPosition::UpperRight => (lo, hi + room),
+        SeriesLabelPosition::LowerLeft
+        | SeriesLabelPosition::LowerMiddle
+        | SeriesLabelPosition::LowerRight => (lo - room, hi),
+        _ => (lo, hi),
+    }
 }
 
 fn data_range(panel: &Panel, x0: f64, x1: f64) -> (f64, f64) {
@@ -256,24 +275,41 @@ fn x_data_range(panel: &Panel) -> (f64, f64) {
 }
 
 /// Draws one panel into an area.
-fn draw_panel<DB: DrawingBackend>(area: &DrawingArea<DB, plotters::coord::Shift>, panel: &Panel) -> Result<()>
+fn draw_panel<DB: DrawingBackend>(
+    area: &DrawingArea<DB, plotters::coord::Shift>,
+    panel: &Panel,
+) -> Result<()>
 where
     DB::ErrorType: 'static,
 {
     let (x0, x1) = panel.x_range.unwrap_or_else(|| x_data_range(panel));
-    let (ylo, yhi) = panel.y_range.unwrap_or_else(|| data_range(panel, x0, x1));
+    let (ylo, yhi) = panel.y_range.unwrap_or_else(|| {
+        let (lo, hi) = data_range(panel, x0, x1);
+        match panel.scale {
+            Scale::Linear => legend_room(lo, hi, &panel.legend),
+            Scale::SymLog { .. } => (lo, hi),
+        }
+    });
     let scale = panel.scale;
     let (ticks, step) = match scale {
         Scale::Linear => {
             let t = nice_ticks(ylo, yhi, 8);
-            let step = if t.len() > 1 { t[1] - t[0] } else { (yhi - ylo).abs() };
+            let step = if t.len() > 1 {
+                t[1] - t[0]
+            } else {
+                (yhi - ylo).abs()
+            };
             (t, step)
         }
         Scale::SymLog { c } => (symlog_ticks(ylo, yhi, c), 1.0),
     };
     let key: Vec<f64> = ticks.iter().map(|&v| scale.fwd(v)).collect();
     let xticks = nice_ticks(x0, x1, 10);
-    let xstep = if xticks.len() > 1 { xticks[1] - xticks[0] } else { x1 - x0 };
+    let xstep = if xticks.len() > 1 {
+        xticks[1] - xticks[0]
+    } else {
+        x1 - x0
+    };
 
     let mut chart = ChartBuilder::on(area)
         .caption(&panel.caption, (FAMILY, 26))
@@ -322,8 +358,18 @@ where
             .collect();
         let color = s.color;
         let width = s.width;
+        let dashed = s.stroke == Stroke::Dashed;
         let legend = move |(x, y): (i32, i32)| {
-            PathElement::new(vec![(x, y), (x + 28, y)], ShapeStyle::from(color).stroke_width(width))
+            let st = ShapeStyle::from(color).stroke_width(width);
+            if dashed {
+                EmptyElement::at((x, y))
+                    + PathElement::new(vec![(0, 0), (10, 0)], st)
+                    + PathElement::new(vec![(18, 0), (28, 0)], st)
+            } else {
+                EmptyElement::at((x, y))
+                    + PathElement::new(vec![(0, 0), (28, 0)], st)
+                    + PathElement::new(vec![(0, 0), (0, 0)], st)
+            }
         };
         match s.stroke {
             Stroke::Solid => chart
@@ -351,7 +397,13 @@ where
 
 /// Writes a PNG of `width` pixels with a title and the panels stacked vertically, each
 /// `panel_height` pixels high.
-pub fn figure(path: &Path, title: &str, panels: &[Panel], width: u32, panel_height: u32) -> Result<()> {
+pub fn figure(
+    path: &Path,
+    title: &str,
+    panels: &[Panel],
+    width: u32,
+    panel_height: u32,
+) -> Result<()> {
     register_font()?;
     let title_h = 50u32;
     let height = title_h + panel_height * panels.len().max(1) as u32;

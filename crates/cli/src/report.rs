@@ -47,6 +47,8 @@ fn pair(v: [f64; 2], digits: usize) -> String {
 fn opt_pair(v: [Option<f64>; 2], digits: usize) -> String {
     if v.iter().all(Option::is_none) {
         "-".into()
+    } else if v[0] == v[1] {
+        opt(v[0], digits)
     } else {
         format!("{}, {}", opt(v[0], digits), opt(v[1], digits))
     }
@@ -86,7 +88,8 @@ pub fn table(all: &[Reproduced]) -> String {
             r.scenario.name(),
             opt_pair(p.max_error_mm, 0),
             pair(m.max_error_mm, 1),
-            p.converge_s.map_or_else(|| "-".into(), |t| format!("about {t}")),
+            p.converge_s
+                .map_or_else(|| "-".into(), |t| format!("about {t}")),
             settle(m.settle_time_s),
             opt(p.desired_force_n, 0),
             force,
@@ -102,15 +105,13 @@ pub fn table(all: &[Reproduced]) -> String {
 fn peak(run: &Run, column: &str) -> (f64, f64) {
     let t = run.column("t").unwrap_or_default();
     let v = run.column(column).unwrap_or_default();
-    v.iter()
-        .zip(&t)
-        .fold((0.0, 0.0), |(bv, bt), (&x, &tt)| {
-            if x.abs() > bv {
-                (x.abs(), tt)
-            } else {
-                (bv, bt)
-            }
-        })
+    v.iter().zip(&t).fold((0.0, 0.0), |(bv, bt), (&x, &tt)| {
+        if x.abs() > bv {
+            (x.abs(), tt)
+        } else {
+            (bv, bt)
+        }
+    })
 }
 
 /// The paragraph of explanations for one simulation.
@@ -133,45 +134,71 @@ fn explanations(r: &Reproduced) -> Vec<String> {
         e0_mm[1]
     );
     let paper_max = opt_pair(rep.max_error_mm, 0);
-    if initial {
+    let ours = pair(m.max_error_mm, 1);
+    let reported: Vec<f64> = rep.max_error_mm.iter().flatten().copied().collect();
+    if reported.is_empty() {
         out.push(format!(
-            "**Max errors** (paper {paper_max} mm, ours {} mm): our maximum errors are the initial errors: {start_sentence}, and the error only decreases from there; \
-             the paper's figures are close to these but not equal, which fits a slightly different start pose or error definition that it does not state.",
-            pair(m.max_error_mm, 1)
-        ));
-    } else {
-        out.push(format!(
-            "**Max errors** (paper {paper_max} mm, ours {} mm): {start_sentence}; our maxima exceed them because the error grows after the start.",
-            pair(m.max_error_mm, 1)
-        ));
-    }
-    if p.wall.enabled && rep.max_error_mm.iter().all(Option::is_none) {
-        out.push(format!(
-            "The paper gives no error figure for this simulation; our x1 error is large because the start X1(0) = {} m lies {:.0} mm from Xd1 = {} m and the wall at {} m stops the arm {:.0} mm short of Xd1.",
+            "**Max errors** (the paper gives none; ours {ours} mm): {start_sentence}. Our x1 error is large because the start X1(0) = {} m lies {:.0} mm from Xd1 = {} m; \
+             after contact the wall at {} m holds the arm {:.0} mm short of Xd1, and e = X~d - X stays small because X~d gives way (15).",
             tr.start[0],
             e0_mm[0],
             tr.center[0],
             p.wall.position,
             (tr.center[0] - p.wall.position) * 1e3
         ));
+    } else if initial && (0..2).any(|i| rep.max_error_mm[i].is_some_and(|r| r < e0_mm[i] - 2.0)) {
+        out.push(format!(
+            "**Max errors** (paper {paper_max} mm, ours {ours} mm): our maxima are the initial errors: {start_sentence}, and the error only decreases from there. \
+             The paper's {paper_max} mm is below the initial error, which no controller can reduce at t = 0 (this simulation starts from the same pose as Sim 1): \
+             its figure must come from another start pose or leave out the first instants."
+        ));
+    } else if initial {
+        out.push(format!(
+            "**Max errors** (paper {paper_max} mm, ours {ours} mm): our maxima are the initial errors: {start_sentence}, and the error only decreases from there; \
+             the paper's figures are within a few mm of these, which fits a slightly different start pose or reading of its plots (it prints no start pose that is reachable, MODEL.md Section 8)."
+        ));
+    } else {
+        out.push(format!(
+            "**Max errors** (paper {paper_max} mm, ours {ours} mm): {start_sentence}; our maxima exceed them because the error grows after the start."
+        ));
     }
-    let converge = rep
-        .converge_s
-        .map_or_else(|| "gives no convergence time".to_string(), |t| format!("says the errors converge after about {t} s"));
+    let converge = rep.converge_s.map_or_else(
+        || "gives no convergence time".to_string(),
+        |t| format!("says the errors converge after about {t} s"),
+    );
     out.push(format!(
         "**Settling** (ours within 1 mm from t = {} s): the paper {converge}; with alpha = {}, gamma = {} and no actuator limit our controller removes the initial error in tens of milliseconds, \
-         because nothing stops it from commanding the torque peak below, which a real actuator could not give (the paper states no actuator limit, step size or threshold of convergence).",
+         at the price of the torque peak below, which a real actuator could not give; the paper states no actuator limit, step size or convergence threshold, \
+         and its slower convergence would fit limited actuators.",
         settle(m.settle_time_s),
         p.controller.alpha,
         p.controller.gamma
     ));
     let (tp1, tt1) = peak(&r.run, "tau1");
     let (tp2, tt2) = peak(&r.run, "tau2");
+    let after = |col: &str| {
+        let t = r.run.column("t").unwrap_or_default();
+        let v = r.run.column(col).unwrap_or_default();
+        t.iter()
+            .zip(&v)
+            .filter(|(t, _)| **t >= 0.1)
+            .fold(0.0f64, |a, (_, v)| a.max(v.abs()))
+    };
+    let when = |t: f64| {
+        if t == 0.0 {
+            "t = 0, the first sample".to_string()
+        } else {
+            format!("t = {:.0} ms", t * 1e3)
+        }
+    };
     out.push(format!(
-        "**Torques** (the paper never shows them): tau1 peaks at {tp1:.0} N m (t = {:.0} ms) and tau2 at {tp2:.0} N m (t = {:.0} ms), in the first milliseconds, \
-         then stay near rms {:.1} and {:.1} N m over the run; try `--set controller.torque_limit=50` to see a saturated actuator.",
-        tt1 * 1e3,
-        tt2 * 1e3,
+        "**Torques** (the paper never shows them): |tau1| peaks at {tp1:.0} N m ({}) and |tau2| at {tp2:.0} N m ({}), the controller's answer to the initial error; \
+         from t = 0.1 s on they stay below {:.1} and {:.1} N m (the rms over the run, {:.1} and {:.1} N m, is dominated by the first milliseconds). \
+         Try `--set controller.torque_limit=50` to see a saturated actuator.",
+        when(tt1),
+        when(tt2),
+        after("tau1"),
+        after("tau2"),
         m.torque_rms_nm[0],
         m.torque_rms_nm[1]
     ));
@@ -188,18 +215,26 @@ fn explanations(r: &Reproduced) -> Vec<String> {
         if let Some((_, fm)) = &r.force_tracking {
             out.push(format!(
                 "With the force-tracking option `--set impedance.force_reference={desired}` the force settles at {:.3} N (analytic {}), \
-                 not {desired} N either: the impedance Kd and the wall stiffness share the reference.",
+                 not {desired} N either: at rest the force is k_w (Kd (cx - x_w) + F_ref) / (Kd + k_w), so the reference is scaled by k_w / (Kd + k_w) and offset by the impedance term.",
                 fm.force_steady_n,
                 opt(fm.force_steady_analytic_n, 3)
             ));
         }
     }
     match (rep.eta_final, p.controller.kind) {
-        (Some(pe), _) => out.push(format!(
-            "**eta** (paper about {pe}, ours {:.3}): phi^ starts at ({}, {}) (the paper does not state phi^(0)) and grows with the integral of |S_q|, \
-             which stops growing once the errors have converged, within tens of milliseconds here; a slower convergence, a different phi^(0) or adaptation gain gives a larger final estimate.",
-            m.eta_final, p.controller.phi0[0], p.controller.phi0[1]
-        )),
+        (Some(pe), _) => {
+            let (ep, et) = peak(&r.run, "eta");
+            out.push(format!(
+                "**eta** (paper about {pe}, ours {:.3} at the end): eta^ = phi1^ + phi2^ |qd| with phi^(0) = ({}, {}) (the paper does not state phi^(0)); \
+                 it peaks at {ep:.3} (t = {:.0} ms) while the arm moves fast to remove the initial error, then follows |qd| and creeps up as |S_q| keeps being integrated. \
+                 phi^ only grows with the integral of |S_q|, which is small here because the errors converge within tens of milliseconds; \
+                 a slower convergence (for example saturated actuators), a larger phi^(0) or adaptation gain gives a larger final estimate.",
+                m.eta_final,
+                p.controller.phi0[0],
+                p.controller.phi0[1],
+                et * 1e3
+            ));
+        }
         (None, impedance_core::params::ControllerKind::Adaptive) => out.push(format!(
             "**eta**: the paper gives no final estimate for this simulation; ours ends at {:.3} (phi^(0) = ({}, {})).",
             m.eta_final, p.controller.phi0[0], p.controller.phi0[1]
@@ -241,7 +276,11 @@ pub fn report_md(all: &[Reproduced], figures: &[FigureEntry]) -> String {
     );
     s.push_str("| file | shows | paper counterpart |\n|---|---|---|\n");
     for f in figures {
-        let _ = writeln!(s, "| [`{}`]({}) | {} | {} |", f.file, f.file, f.shows, f.paper);
+        let _ = writeln!(
+            s,
+            "| [`{}`]({}) | {} | {} |",
+            f.file, f.file, f.shows, f.paper
+        );
     }
     for r in all {
         let stem = r.stem();

@@ -38,8 +38,9 @@ fn reproduce_one(s: Scenario) -> Result<Reproduced> {
         Some(f) if params.wall.enabled => {
             let mut p = params.clone();
             p.impedance.force_reference = f;
-            let r = simulate(&p)
-                .with_context(|| format!("{} with F_ref = {f} N: the simulation failed", s.name()))?;
+            let r = simulate(&p).with_context(|| {
+                format!("{} with F_ref = {f} N: the simulation failed", s.name())
+            })?;
             let m = Metrics::of(&r);
             Some((r, m))
         }
@@ -62,13 +63,19 @@ fn pts(run: &Run, col: &str, scale: f64) -> Vec<(f64, f64)> {
 
 /// A horizontal line over the run's time span.
 fn hline(run: &Run, y: f64) -> Vec<(f64, f64)> {
-    let end = run.samples.last().map_or(1.0, |s| s.t);
-    vec![(0.0, y), (end, y)]
+    // Dense, so that a panel showing only part of the time span still shows it.
+    run.samples.iter().step_by(10).map(|s| (s.t, y)).collect()
 }
 
 /// The y range of `points` with `t >= t0`, with a margin, at least `min_half` either side of
 /// its middle.
 fn range_after(series: &[&[(f64, f64)]], t0: f64, min_half: f64) -> (f64, f64) {
+    let (lo, hi) = span_after(series, t0, min_half);
+    crate::plot::legend_room(lo, hi, &SeriesLabelPosition::UpperRight)
+}
+
+/// The y span of `points` with `t >= t0`, with a margin, at least `min_half` either side.
+fn span_after(series: &[&[(f64, f64)]], t0: f64, min_half: f64) -> (f64, f64) {
     let mut lo = f64::INFINITY;
     let mut hi = f64::NEG_INFINITY;
     for s in series {
@@ -113,7 +120,13 @@ fn plots(dir: &Path, r: &Reproduced, pb: &indicatif::ProgressBar) -> Result<Vec<
     zoom.y_range = Some(range_after(&[&e1, &e2], zoom_from, 0.01));
     zoom.series = full.series.clone();
     let file = format!("{stem}-tracking-error.png");
-    figure(&dir.join(&file), &format!("Sim {n}: tracking errors ({})", r.scenario.name()), &[full, zoom], WIDTH, PANEL_H)?;
+    figure(
+        &dir.join(&file),
+        &format!("Sim {n}: tracking errors ({})", r.scenario.name()),
+        &[full, zoom],
+        WIDTH,
+        PANEL_H,
+    )?;
     out.push(FigureEntry {
         file,
         shows: "tracking errors e1, e2 (mm), full run and a zoom after 0.5 s".into(),
@@ -130,20 +143,40 @@ fn plots(dir: &Path, r: &Reproduced, pb: &indicatif::ProgressBar) -> Result<Vec<
             format!("X{axis} (m)"),
         );
         panel.series = vec![
-            Series::solid(format!("X{axis} measured"), BLUE, pts(run, &format!("x{axis}"), 1.0)),
-            Series::solid(format!("X~d{axis} modified (15)"), ORANGE, pts(run, &format!("xt{axis}"), 1.0)),
-            Series::dashed(format!("Xd{axis} desired"), BLACK, pts(run, &format!("xd{axis}"), 1.0)),
+            Series::solid(
+                format!("X{axis} measured"),
+                BLUE,
+                pts(run, &format!("x{axis}"), 1.0),
+            ),
+            Series::solid(
+                format!("X~d{axis} modified (15)"),
+                ORANGE,
+                pts(run, &format!("xt{axis}"), 1.0),
+            ),
+            Series::dashed(
+                format!("Xd{axis} desired"),
+                BLACK,
+                pts(run, &format!("xd{axis}"), 1.0),
+            ),
         ];
         if axis == 1 && p.wall.enabled {
-            panel
-                .series
-                .push(Series::dashed(format!("wall x_w = {} m", p.wall.position), RED, hline(run, p.wall.position)));
+            panel.series.push(Series::dashed(
+                format!("wall x_w = {} m", p.wall.position),
+                RED,
+                hline(run, p.wall.position),
+            ));
             panel.legend = SeriesLabelPosition::LowerRight;
         }
         panels.push(panel);
     }
     let file = format!("{stem}-tracking.png");
-    figure(&dir.join(&file), &format!("Sim {n}: tracking of Xd1 and Xd2 ({})", r.scenario.name()), &panels, WIDTH, PANEL_H)?;
+    figure(
+        &dir.join(&file),
+        &format!("Sim {n}: tracking of Xd1 and Xd2 ({})", r.scenario.name()),
+        &panels,
+        WIDTH,
+        PANEL_H,
+    )?;
     out.push(FigureEntry {
         file,
         shows: if p.wall.enabled {
@@ -161,19 +194,34 @@ fn plots(dir: &Path, r: &Reproduced, pb: &indicatif::ProgressBar) -> Result<Vec<
         let fe = pts(run, "fe1", 1.0);
         let mut series = vec![Series::solid("Fe1 simulated (F_ref = 0)", BLUE, fe.clone())];
         if let Some(fd) = paper::reported(r.scenario).desired_force_n {
-            series.push(Series::dashed(format!("desired force {fd} N (paper)"), RED, hline(run, fd)));
+            series.push(Series::dashed(
+                format!("desired force {fd} N (paper)"),
+                RED,
+                hline(run, fd),
+            ));
         }
         if let Some(a) = r.metrics.force_steady_analytic_n {
-            series.push(Series::dashed(format!("analytic steady state {a:.3} N"), BLACK, hline(run, a)));
+            series.push(Series::dashed(
+                format!("analytic steady state {a:.3} N"),
+                BLACK,
+                hline(run, a),
+            ));
         }
         if let Some((ft, fm)) = &r.force_tracking {
             series.push(Series::solid(
-                format!("Fe1 with F_ref = {} N (option)", ft.params.impedance.force_reference),
+                format!(
+                    "Fe1 with F_ref = {} N (option)",
+                    ft.params.impedance.force_reference
+                ),
                 GREEN,
                 pts(ft, "fe1", 1.0),
             ));
             if let Some(a) = fm.force_steady_analytic_n {
-                series.push(Series::dashed(format!("its analytic steady state {a:.3} N"), GREY, hline(run, a)));
+                series.push(Series::dashed(
+                    format!("its analytic steady state {a:.3} N"),
+                    GREY,
+                    hline(run, a),
+                ));
             }
         }
         let mut full = Panel::over_time("Contact force along x", "force Fe1 (N)");
@@ -192,7 +240,13 @@ fn plots(dir: &Path, r: &Reproduced, pb: &indicatif::ProgressBar) -> Result<Vec<
             .filter(|s| !s.label.starts_with("its") && !s.label.starts_with("desired"))
             .collect();
         let file = format!("{stem}-force.png");
-        figure(&dir.join(&file), &format!("Sim {n}: contact force ({})", r.scenario.name()), &[full, zoom], WIDTH, PANEL_H)?;
+        figure(
+            &dir.join(&file),
+            &format!("Sim {n}: contact force ({})", r.scenario.name()),
+            &[full, zoom],
+            WIDTH,
+            PANEL_H,
+        )?;
         out.push(FigureEntry {
             file,
             shows: "contact force Fe1 (N) with the paper's desired 5 N, the analytic steady state, and the force-tracking option".into(),
@@ -205,22 +259,39 @@ fn plots(dir: &Path, r: &Reproduced, pb: &indicatif::ProgressBar) -> Result<Vec<
     if p.controller.kind == impedance_core::params::ControllerKind::Adaptive {
         pb.set_message(format!("{stem}: eta"));
         let mut panel = Panel::over_time("Estimated bound eta^ = W1^T phi^ (57)", "eta^ (N m)");
-        panel.series = vec![Series::solid("eta^ estimated", PURPLE, pts(run, "eta", 1.0))];
+        panel.series = vec![Series::solid(
+            "eta^ estimated",
+            PURPLE,
+            pts(run, "eta", 1.0),
+        )];
         if let Some(pe) = paper::reported(r.scenario).eta_final {
-            panel
-                .series
-                .push(Series::dashed(format!("paper's final estimate, about {pe}"), RED, hline(run, pe)));
+            panel.series.push(Series::dashed(
+                format!("paper's final estimate, about {pe}"),
+                RED,
+                hline(run, pe),
+            ));
         }
         panel.legend = SeriesLabelPosition::LowerRight;
         let mut zoom = Panel::over_time("Zoom on the first 0.2 s", "eta^ (N m)");
         zoom.x_range = Some((0.0, 0.2));
-        zoom.series = vec![Series::solid("eta^ estimated", PURPLE, pts(run, "eta", 1.0))];
+        zoom.series = vec![Series::solid(
+            "eta^ estimated",
+            PURPLE,
+            pts(run, "eta", 1.0),
+        )];
         zoom.legend = SeriesLabelPosition::LowerRight;
         let file = format!("{stem}-eta.png");
-        figure(&dir.join(&file), &format!("Sim {n}: estimated eta ({})", r.scenario.name()), &[panel, zoom], WIDTH, PANEL_H)?;
+        figure(
+            &dir.join(&file),
+            &format!("Sim {n}: estimated eta ({})", r.scenario.name()),
+            &[panel, zoom],
+            WIDTH,
+            PANEL_H,
+        )?;
         out.push(FigureEntry {
             file,
-            shows: "the estimated uncertainty bound eta^ (N m), full run and the first 0.2 s".into(),
+            shows: "the estimated uncertainty bound eta^ (N m), full run and the first 0.2 s"
+                .into(),
             paper: format!("the estimated-eta figure of Sim {n}"),
         });
         pb.inc(1);
@@ -230,9 +301,15 @@ fn plots(dir: &Path, r: &Reproduced, pb: &indicatif::ProgressBar) -> Result<Vec<
     pb.set_message(format!("{stem}: torques"));
     let t1 = pts(run, "tau1", 1.0);
     let t2 = pts(run, "tau2", 1.0);
-    let mut full = Panel::over_time("Joint torques, symmetric log scale (linear within +-1 N m)", "torque (N m)");
+    let mut full = Panel::over_time(
+        "Joint torques, symmetric log scale (linear within +-1 N m)",
+        "torque (N m)",
+    );
     full.scale = Scale::SymLog { c: 1.0 };
-    full.series = vec![Series::solid("tau1", BLUE, t1.clone()), Series::solid("tau2", ORANGE, t2.clone())];
+    full.series = vec![
+        Series::solid("tau1", BLUE, t1.clone()),
+        Series::solid("tau2", ORANGE, t2.clone()),
+    ];
     let mut first = Panel::over_time("The first 50 ms, symmetric log scale", "torque (N m)");
     first.scale = Scale::SymLog { c: 1.0 };
     first.x_range = Some((0.0, 0.05));
@@ -241,7 +318,16 @@ fn plots(dir: &Path, r: &Reproduced, pb: &indicatif::ProgressBar) -> Result<Vec<
     rest.x_range = Some((0.1, p.sim.duration));
     rest.series = full.series.clone();
     let file = format!("{stem}-torque.png");
-    figure(&dir.join(&file), &format!("Sim {n}: joint torques ({}), not shown in the paper", r.scenario.name()), &[full, first, rest], WIDTH, PANEL_H)?;
+    figure(
+        &dir.join(&file),
+        &format!(
+            "Sim {n}: joint torques ({}), not shown in the paper",
+            r.scenario.name()
+        ),
+        &[full, first, rest],
+        WIDTH,
+        PANEL_H,
+    )?;
     out.push(FigureEntry {
         file,
         shows: "joint torques tau1, tau2 (N m): symlog over the run, the first 50 ms, linear after 0.1 s".into(),
@@ -268,7 +354,11 @@ fn split_block<'a>(text: &'a str, file: &Path) -> Result<(&'a str, &'a str, &'a 
         bail!("{}: no `{END}` marker after `{BEGIN}`", file.display());
     };
     let inner_end = inner_start + e;
-    Ok((&text[..inner_start], &text[inner_start..inner_end], &text[inner_end..]))
+    Ok((
+        &text[..inner_start],
+        &text[inner_start..inner_end],
+        &text[inner_end..],
+    ))
 }
 
 /// The number of tasks the progress bar counts.
@@ -279,7 +369,11 @@ fn task_count(all_contact: usize, all_adaptive: usize) -> u64 {
 }
 
 /// `impedance-lab reproduce`.
-pub fn reproduce(out: Option<&Path>, readme: Option<&Path>, check: Option<&Path>) -> Result<ExitCode> {
+pub fn reproduce(
+    out: Option<&Path>,
+    readme: Option<&Path>,
+    check: Option<&Path>,
+) -> Result<ExitCode> {
     if out.is_none() && readme.is_none() && check.is_none() {
         bail!("nothing to do: give --out DIR, --readme FILE or --check-readme FILE");
     }
@@ -289,7 +383,11 @@ pub fn reproduce(out: Option<&Path>, readme: Option<&Path>, check: Option<&Path>
         .iter()
         .filter(|p| p.controller.kind == impedance_core::params::ControllerKind::Adaptive)
         .count();
-    let total = if out.is_some() { task_count(contact, adaptive) } else { 4 };
+    let total = if out.is_some() {
+        task_count(contact, adaptive)
+    } else {
+        4
+    };
     let pb = progress::bar(total, "simulating");
     let mut all = Vec::new();
     for s in Scenario::ALL {
@@ -309,7 +407,10 @@ pub fn reproduce(out: Option<&Path>, readme: Option<&Path>, check: Option<&Path>
             };
             w(format!("{stem}.csv"), &r.run.to_csv())?;
             w(format!("{stem}-metrics.json"), &metrics_json(&r.metrics))?;
-            w(format!("{stem}-params.json"), &format!("{}\n", r.run.params.to_json()))?;
+            w(
+                format!("{stem}-params.json"),
+                &format!("{}\n", r.run.params.to_json()),
+            )?;
             figures.extend(plots(dir, r, &pb)?);
         }
         let path = dir.join("REPORT.md");
@@ -321,7 +422,8 @@ pub fn reproduce(out: Option<&Path>, readme: Option<&Path>, check: Option<&Path>
     pb.finish_and_clear();
     let block = readme_block(&table);
     if let Some(file) = readme {
-        let text = fs::read_to_string(file).with_context(|| format!("cannot read {}", file.display()))?;
+        let text =
+            fs::read_to_string(file).with_context(|| format!("cannot read {}", file.display()))?;
         let (before, _, after) = split_block(&text, file)?;
         let new = format!("{before}{block}{after}");
         if new != text {
@@ -332,7 +434,8 @@ pub fn reproduce(out: Option<&Path>, readme: Option<&Path>, check: Option<&Path>
         }
     }
     if let Some(file) = check {
-        let text = fs::read_to_string(file).with_context(|| format!("cannot read {}", file.display()))?;
+        let text =
+            fs::read_to_string(file).with_context(|| format!("cannot read {}", file.display()))?;
         let (_, current, _) = split_block(&text, file)?;
         if current != block {
             eprintln!(

@@ -1,0 +1,340 @@
+//! Tests of the built `impedance-lab` binary: outputs, `--set`, errors, `params`, `reproduce`.
+
+use std::fs;
+use std::path::Path;
+use std::process::{Command, Output};
+
+use impedance_core::{params::SPECS, simulate, Params, Scenario, CSV_HEADER};
+
+const BIN: &str = env!("CARGO_BIN_EXE_impedance-lab");
+
+fn cli(args: &[&str]) -> Output {
+    Command::new(BIN)
+        .args(args)
+        .output()
+        .expect("the binary runs")
+}
+
+fn stdout(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stdout).into_owned()
+}
+
+fn stderr(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stderr).into_owned()
+}
+
+/// A failed run: non-zero exit, a message on stderr containing every `needle`, no panic.
+fn assert_error(o: &Output, needles: &[&str]) {
+    let err = stderr(o);
+    assert!(
+        !o.status.success(),
+        "expected failure, got success; stderr: {err}"
+    );
+    assert_ne!(o.status.code(), Some(101), "a panic exits with 101: {err}");
+    assert!(!err.contains("panicked"), "panic: {err}");
+    for n in needles {
+        assert!(err.contains(n), "stderr lacks `{n}`: {err}");
+    }
+}
+
+#[test]
+fn run_writes_the_csv_with_the_header_and_5001_rows() {
+    let dir = tempfile::tempdir().unwrap();
+    let csv = dir.path().join("out.csv");
+    let o = cli(&["run", "--csv", csv.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let text = fs::read_to_string(&csv).unwrap();
+    let mut lines = text.lines();
+    assert_eq!(lines.next(), Some(CSV_HEADER));
+    assert_eq!(
+        CSV_HEADER,
+        "t,q1,q2,qd1,qd2,x1,x2,xd1,xd2,xt1,xt2,e1,e2,fe1,fe2,tau1,tau2,s1,s2,v,eta"
+    );
+    assert_eq!(lines.clone().count(), 5001);
+    assert!(lines.all(|l| l.split(',').count() == 21));
+    assert!(text.ends_with('\n'));
+}
+
+#[test]
+fn csv_on_stdout_is_byte_for_byte_the_core_csv() {
+    let o = cli(&["run", "--scenario", "paper-3", "--csv", "-"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let run = simulate(&Params::preset(Scenario::Paper3)).unwrap();
+    assert_eq!(o.stdout, run.to_csv().into_bytes());
+}
+
+#[test]
+fn without_outputs_run_prints_the_metrics_json() {
+    let o = cli(&["run", "--set", "sim.duration=0.2"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let v: serde_json::Value = serde_json::from_str(&stdout(&o)).unwrap();
+    for k in [
+        "max_error_mm",
+        "settle_time_s",
+        "force_peak_n",
+        "force_steady_n",
+        "force_steady_analytic_n",
+        "torque_peak_nm",
+        "torque_rms_nm",
+        "eta_final",
+    ] {
+        assert!(v.get(k).is_some(), "missing {k}");
+    }
+    assert!((v["max_error_mm"][0].as_f64().unwrap() - 29.0).abs() < 1e-6);
+}
+
+#[test]
+fn set_overrides_fields_in_order() {
+    let dir = tempfile::tempdir().unwrap();
+    let m = dir.path().join("m.json");
+    let o = cli(&[
+        "run",
+        "--scenario",
+        "paper-3",
+        "--set",
+        "sim.duration=0.1",
+        "--set",
+        "controller.gamma=40",
+        "--set",
+        "impedance.stiffness=[300,300]",
+        "--set",
+        "controller.torque_limit=50",
+        "--set",
+        "controller.torque_limit=null",
+        "--set",
+        "controller.force_map=inverse",
+        "--metrics",
+        m.to_str().unwrap(),
+        "--dump-params",
+        "-",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let p = Params::from_json(&stdout(&o)).unwrap();
+    assert_eq!(p.scenario, Scenario::Paper3);
+    assert!(p.wall.enabled);
+    assert_eq!(p.controller.gamma, 40.0);
+    assert_eq!(p.impedance.stiffness, [300.0, 300.0]);
+    assert_eq!(p.controller.torque_limit, None);
+    assert_eq!(
+        p.controller.force_map,
+        impedance_core::params::ForceMap::Inverse
+    );
+    assert!(fs::read_to_string(&m).unwrap().contains("torque_peak_nm"));
+}
+
+#[test]
+fn params_file_then_set_and_a_scenario_in_the_file() {
+    let dir = tempfile::tempdir().unwrap();
+    let f = dir.path().join("p.json");
+    fs::write(
+        &f,
+        r#"{ "scenario": "paper-4", "controller": { "gamma": 70 }, "sim": { "duration": 0.1 } }"#,
+    )
+    .unwrap();
+    let o = cli(&[
+        "run",
+        "--scenario",
+        "paper-1",
+        "--params",
+        f.to_str().unwrap(),
+        "--set",
+        "controller.gamma=80",
+        "--metrics",
+        dir.path().join("m.json").to_str().unwrap(),
+        "--dump-params",
+        "-",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let p = Params::from_json(&stdout(&o)).unwrap();
+    assert_eq!(p.scenario, Scenario::Paper4);
+    assert_eq!(p.controller.gamma, 80.0);
+    assert_eq!(p.sim.duration, 0.1);
+}
+
+#[test]
+fn torque_limit_clamps_the_torques() {
+    let o = cli(&[
+        "run",
+        "--set",
+        "sim.duration=0.2",
+        "--set",
+        "controller.torque_limit=50",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let v: serde_json::Value = serde_json::from_str(&stdout(&o)).unwrap();
+    assert!(v["torque_peak_nm"][0].as_f64().unwrap() <= 50.0);
+}
+
+#[test]
+fn unknown_field_is_named() {
+    let o = cli(&["run", "--set", "controller.gama=40"]);
+    assert_error(&o, &["controller.gama", "unknown"]);
+}
+
+#[test]
+fn unknown_field_in_a_file_names_the_file_and_the_field() {
+    let dir = tempfile::tempdir().unwrap();
+    let f = dir.path().join("typo.json");
+    fs::write(&f, r#"{ "wall": { "stifness": 10 } }"#).unwrap();
+    let o = cli(&["run", "--params", f.to_str().unwrap()]);
+    assert_error(&o, &["typo.json", "wall.stifness"]);
+}
+
+#[test]
+fn out_of_range_names_field_value_and_range() {
+    let o = cli(&["run", "--set", "controller.gamma=-1"]);
+    assert_error(&o, &["controller.gamma", "-1", "[0, 100000]"]);
+    let o = cli(&["run", "--set", "sim.dt=0"]);
+    assert_error(&o, &["sim.dt", "0", "[0.000001, 0.1]"]);
+}
+
+#[test]
+fn wrong_type_and_unknown_scenario_are_errors() {
+    let o = cli(&["run", "--set", "controller.gamma=fast"]);
+    assert_error(&o, &["controller.gamma"]);
+    let o = cli(&["run", "--scenario", "paper-9"]);
+    assert_error(&o, &["paper-9"]);
+    let o = cli(&["run", "--set", "controller.gamma"]);
+    assert_error(&o, &["PATH=VALUE"]);
+}
+
+#[test]
+fn bad_json_file_gives_file_line_and_column() {
+    let dir = tempfile::tempdir().unwrap();
+    let f = dir.path().join("broken.json");
+    fs::write(&f, "{\n  \"controller\": {\n    \"gamma\": 40,,\n  }\n}\n").unwrap();
+    let o = cli(&["run", "--params", f.to_str().unwrap()]);
+    assert_error(&o, &["broken.json", "line 3", "column"]);
+}
+
+#[test]
+fn missing_params_file_is_an_error() {
+    let o = cli(&["run", "--params", "/nonexistent/p.json"]);
+    assert_error(&o, &["/nonexistent/p.json"]);
+}
+
+#[test]
+fn printed_table_4_is_unreachable() {
+    let o = cli(&[
+        "run",
+        "--set",
+        "trajectory.center=[0.0284,0.0403]",
+        "--set",
+        "trajectory.amplitude=[0.005,0.005]",
+        "--set",
+        "trajectory.start=[0.0255,0.048]",
+    ]);
+    assert_error(&o, &["unreachable", "0.0255"]);
+}
+
+#[test]
+fn params_lists_every_parameter() {
+    let o = cli(&["params", "--scenario", "paper-3"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let text = stdout(&o);
+    for s in SPECS {
+        assert!(text.contains(s.path), "missing {}", s.path);
+    }
+    for c in ["controller.kind", "controller.force_map", "wall.enabled"] {
+        assert!(text.contains(c), "missing {c}");
+    }
+    // paper-3's default: the wall is on, and the unit of the stiffness is shown.
+    let wall = text
+        .lines()
+        .find(|l| l.starts_with("wall.enabled"))
+        .unwrap();
+    assert!(wall.contains("true"), "{wall}");
+    let kd = text
+        .lines()
+        .find(|l| l.starts_with("impedance.stiffness"))
+        .unwrap();
+    assert!(kd.contains("N/m") && kd.contains("[100.0,100.0]"), "{kd}");
+
+    let o = cli(&["params", "--json"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let v: serde_json::Value = serde_json::from_str(&stdout(&o)).unwrap();
+    assert_eq!(v["numeric"].as_array().unwrap().len(), SPECS.len());
+    assert_eq!(v["scenario"], "paper-1");
+}
+
+fn assert_png(path: &Path) {
+    let bytes = fs::read(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+    assert!(bytes.len() > 10_000, "{} is too small", path.display());
+    assert_eq!(
+        &bytes[..8],
+        b"\x89PNG\r\n\x1a\n",
+        "{} is not a PNG",
+        path.display()
+    );
+    assert_eq!(&bytes[12..16], b"IHDR");
+    let w = u32::from_be_bytes(bytes[16..20].try_into().unwrap());
+    let h = u32::from_be_bytes(bytes[20..24].try_into().unwrap());
+    assert!(w >= 800 && h >= 600, "{}: {w}x{h}", path.display());
+}
+
+#[test]
+fn reproduce_writes_report_data_and_pngs_and_keeps_the_readme() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("repro");
+    let readme = dir.path().join("README.md");
+    fs::write(
+        &readme,
+        "# Title\n\nintro\n\n<!-- reproduce:begin -->\nstale\n<!-- reproduce:end -->\n\nafter\n",
+    )
+    .unwrap();
+    let rd = readme.to_str().unwrap();
+
+    let o = cli(&["reproduce", "--check-readme", rd]);
+    assert_eq!(
+        o.status.code(),
+        Some(1),
+        "stale block must fail: {}",
+        stderr(&o)
+    );
+    assert!(stderr(&o).contains("out of date"));
+
+    let o = cli(&["reproduce", "--out", out.to_str().unwrap(), "--readme", rd]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let report = fs::read_to_string(out.join("REPORT.md")).unwrap();
+    for needle in [
+        "| simulation |",
+        "0.909",
+        "sim1-tracking-error.png",
+        "sim3-force.png",
+        "never shows",
+    ] {
+        assert!(report.contains(needle), "REPORT.md lacks {needle}");
+    }
+    for n in 1..=4 {
+        for f in ["tracking-error", "tracking", "torque"] {
+            assert_png(&out.join(format!("sim{n}-{f}.png")));
+        }
+        let csv = fs::read_to_string(out.join(format!("sim{n}.csv"))).unwrap();
+        assert_eq!(csv.lines().count(), 5002);
+        let m: serde_json::Value = serde_json::from_str(
+            &fs::read_to_string(out.join(format!("sim{n}-metrics.json"))).unwrap(),
+        )
+        .unwrap();
+        assert!(m["torque_peak_nm"][0].as_f64().unwrap() > 1000.0);
+    }
+    for f in ["sim3-force", "sim4-force", "sim2-eta", "sim4-eta"] {
+        assert_png(&out.join(format!("{f}.png")));
+    }
+
+    let text = fs::read_to_string(&readme).unwrap();
+    assert!(text.starts_with("# Title\n\nintro\n\n<!-- reproduce:begin -->"));
+    assert!(text.ends_with("<!-- reproduce:end -->\n\nafter\n"));
+    assert!(!text.contains("stale"));
+    let table = fs::read_to_string(out.join("reproduction-table.md")).unwrap();
+    assert!(text.contains(&table));
+
+    let o = cli(&["reproduce", "--check-readme", rd]);
+    assert!(o.status.success(), "fresh block must pass: {}", stderr(&o));
+
+    let o = cli(&[
+        "reproduce",
+        "--check-readme",
+        out.join("REPORT.md").to_str().unwrap(),
+    ]);
+    assert_error(&o, &["reproduce:begin"]);
+}
