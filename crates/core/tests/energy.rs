@@ -74,6 +74,7 @@ fn free_plant_energy_is_conserved_with_dt4_drift() {
     let d2 = rk4_drift(&ARM, s0, dt / 2.0, duration);
     let ratio = d1 / d2;
     let e0 = energy(&ARM, &s0).abs();
+    eprintln!("local RK4: drift {d1:e} J at dt = {dt}, {d2:e} J at dt/2, ratio {ratio}");
     assert!(d1 < 1e-4 * e0, "drift {d1} J at dt = {dt} (E0 = {e0})");
     assert!(d2 > 1e-12, "drift {d2} too small to measure the order");
     assert!(
@@ -160,6 +161,7 @@ fn simulate_conserves_energy_of_the_free_plant() {
     let d1 = simulated_drift(dt, duration);
     let d2 = simulated_drift(dt / 2.0, duration);
     let ratio = d1 / d2;
+    eprintln!("simulate: drift {d1:e} J at dt = {dt}, {d2:e} J at dt/2, ratio {ratio}");
     assert!(d1 < 1e-3, "drift {d1} J");
     assert!(
         (10.0..=24.0).contains(&ratio),

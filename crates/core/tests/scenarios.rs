@@ -249,6 +249,13 @@ fn check_paper3(force_reference: f64) {
     let m = Metrics::of(&run);
     let dynamic = fe_filter_corrected(&run);
     let e1 = e1_mean(&run);
+    eprintln!(
+        "paper-3, F_ref = {force_reference}: simulated {} N, filter-corrected {dynamic} N, \
+         static-corrected {} N (e1 mean {e1:e} m), analytic {} N",
+        m.force_steady_n,
+        fe_steady(&run.params, e1),
+        fe_steady(&run.params, 0.0)
+    );
     assert!(
         (m.force_steady_n - dynamic).abs() < 1e-4,
         "F_ref = {force_reference}: simulated {} N, filter-corrected {dynamic} N, \
@@ -270,6 +277,11 @@ fn check_static(force_reference: f64, frequency: f64, ay: f64) {
     let m = Metrics::of(&run);
     let e1 = e1_mean(&run);
     let corrected = fe_steady(&run.params, e1);
+    eprintln!(
+        "F_ref = {force_reference}, w = {frequency}, ay = {ay}: simulated {} N, corrected \
+         {corrected} N (e1 mean {e1:e} m)",
+        m.force_steady_n
+    );
     assert!(
         (m.force_steady_n - corrected).abs() < 1e-3,
         "F_ref = {force_reference}, w = {frequency}, ay = {ay}: simulated {} N, corrected \
@@ -300,6 +312,10 @@ fn check_ideal(force_reference: f64, expect: f64) {
     let analytic = steady_state_force(&p.impedance, 0.26, 0.25, 1000.0);
     assert!((analytic - expect).abs() < 1e-3, "{analytic} vs {expect}");
     assert_eq!(m.force_steady_analytic_n, Some(analytic));
+    eprintln!(
+        "ideal plant, F_ref = {force_reference}: simulated {} N, analytic {analytic} N",
+        m.force_steady_n
+    );
     assert!(
         (m.force_steady_n - analytic).abs() < 1e-3,
         "ideal plant, F_ref = {force_reference}: simulated {} N vs analytic {analytic} N \
