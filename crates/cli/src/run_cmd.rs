@@ -6,22 +6,50 @@ use std::path::Path;
 use std::process::ExitCode;
 
 use anyhow::{bail, Context, Result};
-use impedance_core::{simulate_with_progress, Metrics, Params, ParamsBuilder, Run};
+use impedance_core::{simulate_with_progress, Metrics, ParamError, Params, ParamsBuilder, Run};
 
 use crate::progress;
 use crate::ParamSource;
+
+/// Where a key first appears in a JSON text: `line L, column C` (1-based), found by its quoted
+/// name (the core's errors name the field but not its place in the file).
+fn locate_key(text: &str, path: &str) -> Option<String> {
+    let last = path.rsplit('.').next()?;
+    let last = last.split('[').next()?;
+    let needle = format!("\"{last}\"");
+    let at = text.find(&needle)?;
+    let before = &text[..at];
+    let line = before.matches('\n').count() + 1;
+    let column = before.rfind('\n').map_or(at, |nl| at - nl - 1) + 1;
+    Some(format!("line {line}, column {column}"))
+}
+
+/// The params-file context of an error: the file name, and the key's place when it is known.
+fn file_context(path: &Path, text: &str, e: &ParamError) -> String {
+    match (e, e.field().and_then(|f| locate_key(text, f))) {
+        (ParamError::Json { .. }, _) | (_, None) => {
+            format!("in the params file {}", path.display())
+        }
+        (_, Some(place)) => format!("in the params file {}, at {place}", path.display()),
+    }
+}
 
 /// Builds the parameters: the scenario, then the file, then each `--set` in order.
 pub fn build_params(src: &ParamSource) -> Result<Params> {
     let mut b = ParamsBuilder::new();
     b.set_value("scenario", serde_json::Value::String(src.scenario.clone()))
         .with_context(|| format!("--scenario {}", src.scenario))?;
+    let mut file: Option<(&Path, String)> = None;
     if let Some(path) = &src.params {
         let text = fs::read_to_string(path)
             .with_context(|| format!("cannot read the params file {}", path.display()))?;
-        b.merge_json_str(&text)
-            .with_context(|| format!("in the params file {}", path.display()))?;
+        if let Err(e) = b.merge_json_str(&text) {
+            let ctx = file_context(path, &text, &e);
+            return Err(anyhow::Error::new(e).context(ctx));
+        }
+        file = Some((path.as_path(), text));
     }
+    let after_file = b.clone();
     for s in &src.sets {
         let Some((path, value)) = s.split_once('=') else {
             bail!("--set `{s}`: expected PATH=VALUE, e.g. --set controller.gamma=40");
@@ -29,7 +57,20 @@ pub fn build_params(src: &ParamSource) -> Result<Params> {
         b.set(path.trim(), value.trim())
             .with_context(|| format!("--set `{s}`"))?;
     }
-    b.build().context("invalid parameters")
+    match b.build() {
+        Ok(p) => Ok(p),
+        Err(e) => {
+            // Say where the bad value came from: the file, when the file alone gives the same
+            // error, else the command line.
+            if let Some((path, text)) = &file {
+                if after_file.build().err().as_ref() == Some(&e) {
+                    let ctx = file_context(path, text, &e);
+                    return Err(anyhow::Error::new(e).context(ctx));
+                }
+            }
+            Err(anyhow::Error::new(e).context("invalid parameters"))
+        }
+    }
 }
 
 /// Runs one simulation with a progress bar on stderr.
@@ -47,9 +88,11 @@ pub fn simulate(params: &Params, label: &str) -> Result<Run> {
 pub fn write_out(dest: &str, text: &str) -> Result<()> {
     if dest == "-" {
         let mut out = std::io::stdout().lock();
-        out.write_all(text.as_bytes())
-            .and_then(|()| out.flush())
-            .context("writing to stdout")?;
+        match out.write_all(text.as_bytes()).and_then(|()| out.flush()) {
+            // A closed pipe (`| head`) is the reader's choice, not an error.
+            Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => {}
+            r => r.context("writing to stdout")?,
+        }
     } else {
         let path = Path::new(dest);
         fs::write(path, text).with_context(|| format!("cannot write {}", path.display()))?;

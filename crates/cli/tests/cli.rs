@@ -175,9 +175,38 @@ fn unknown_field_is_named() {
 fn unknown_field_in_a_file_names_the_file_and_the_field() {
     let dir = tempfile::tempdir().unwrap();
     let f = dir.path().join("typo.json");
-    fs::write(&f, r#"{ "wall": { "stifness": 10 } }"#).unwrap();
+    fs::write(&f, "{\n  \"wall\": {\n    \"stifness\": 10\n  }\n}\n").unwrap();
     let o = cli(&["run", "--params", f.to_str().unwrap()]);
-    assert_error(&o, &["typo.json", "wall.stifness"]);
+    assert_error(&o, &["typo.json", "wall.stifness", "line 3, column 5"]);
+}
+
+#[test]
+fn out_of_range_in_a_file_names_the_file_and_the_place() {
+    let dir = tempfile::tempdir().unwrap();
+    let f = dir.path().join("range.json");
+    fs::write(&f, "{\n  \"controller\": { \"gamma\": -5 }\n}\n").unwrap();
+    let o = cli(&["run", "--params", f.to_str().unwrap()]);
+    assert_error(
+        &o,
+        &[
+            "range.json",
+            "line 2, column 19",
+            "controller.gamma",
+            "-5",
+            "[0, 100000]",
+        ],
+    );
+    // Fixed on the command line: no error.
+    let o = cli(&[
+        "run",
+        "--params",
+        f.to_str().unwrap(),
+        "--set",
+        "controller.gamma=5",
+        "--set",
+        "sim.duration=0.05",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
 }
 
 #[test]
