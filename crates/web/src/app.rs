@@ -157,9 +157,17 @@ fn process_pending() {
     let coarse = preview_of(&params);
     let is_exact = coarse == params;
     let start = now_ms();
-    let result = simulate(&coarse);
+    let result = simulate(&coarse).map_err(|e| describe(&e));
     let sim_ms = now_ms() - start;
     finish(result, is_exact, sim_ms, t0);
+    if let Some(body) = web_sys::window()
+        .and_then(|w| w.document())
+        .and_then(|d| d.body())
+    {
+        if body.dataset().get("ready").is_none() {
+            let _ = body.dataset().set("ready", "1");
+        }
+    }
     if !is_exact {
         schedule_refine(if settle {
             Duration::ZERO
@@ -177,15 +185,131 @@ fn refine() {
     if pending || with_engine(|e| e.exact.is_some()) {
         return;
     }
-    let start = now_ms();
-    let result = simulate(&params);
-    let sim_ms = now_ms() - start;
-    finish(result, true, sim_ms, None);
+    if !post_to_worker(&params) {
+        // No worker: run here (blocks for the length of one exact run).
+        let start = now_ms();
+        let result = simulate(&params).map_err(|e| describe(&e));
+        let sim_ms = now_ms() - start;
+        finish(result, true, sim_ms, None);
+    }
+}
+
+/// The Web Worker that runs the exact simulations; at most one run in flight and one waiting
+/// (the newest: an older waiting one is dropped).
+struct WorkerState {
+    worker: web_sys::Worker,
+    busy: bool,
+    next_id: u64,
+    waiting: Option<(u64, Params)>,
+    in_flight: Option<(u64, Params, f64)>,
+    _on_message: wasm_bindgen::closure::Closure<dyn FnMut(web_sys::MessageEvent)>,
+}
+
+thread_local! {
+    static WORKER: RefCell<Option<WorkerState>> = const { RefCell::new(None) };
+}
+
+fn start_worker() {
+    let opts = web_sys::WorkerOptions::new();
+    opts.set_type(web_sys::WorkerType::Module);
+    let Ok(worker) = web_sys::Worker::new_with_options("./web/worker.js", &opts) else {
+        web_sys::console::warn_1(&"no Web Worker: exact runs on the main thread".into());
+        return;
+    };
+    let on_message = wasm_bindgen::closure::Closure::<dyn FnMut(web_sys::MessageEvent)>::new(
+        |ev: web_sys::MessageEvent| on_worker_message(ev.data()),
+    );
+    worker.set_onmessage(Some(on_message.as_ref().unchecked_ref()));
+    WORKER.with(|w| {
+        *w.borrow_mut() = Some(WorkerState {
+            worker,
+            busy: false,
+            next_id: 1,
+            waiting: None,
+            in_flight: None,
+            _on_message: on_message,
+        })
+    });
+}
+
+/// Sends a run to the worker (or queues it as the newest); `false` when there is no worker.
+fn post_to_worker(params: &Params) -> bool {
+    WORKER.with(|w| {
+        let mut w = w.borrow_mut();
+        let Some(st) = w.as_mut() else { return false };
+        let id = st.next_id;
+        st.next_id += 1;
+        if st.busy {
+            st.waiting = Some((id, params.clone()));
+        } else {
+            send(st, id, params.clone());
+        }
+        true
+    })
+}
+
+fn send(st: &mut WorkerState, id: u64, params: Params) {
+    let msg = js_sys::Object::new();
+    let _ = js_sys::Reflect::set(&msg, &"id".into(), &JsValue::from_f64(id as f64));
+    let _ = js_sys::Reflect::set(
+        &msg,
+        &"params".into(),
+        &JsValue::from_str(&params.to_json()),
+    );
+    if st.worker.post_message(&msg).is_ok() {
+        st.busy = true;
+        st.in_flight = Some((id, params, now_ms()));
+    }
+}
+
+fn on_worker_message(data: JsValue) {
+    let get =
+        |k: &str| js_sys::Reflect::get(&data, &JsValue::from_str(k)).unwrap_or(JsValue::UNDEFINED);
+    let id = get("id").as_f64().unwrap_or(-1.0) as u64;
+    let ms = get("ms").as_f64().unwrap_or(0.0);
+    let done = WORKER.with(|w| {
+        let mut w = w.borrow_mut();
+        let st = w.as_mut()?;
+        st.busy = false;
+        let flight = st.in_flight.take();
+        if let Some((next, p)) = st.waiting.take() {
+            send(st, next, p);
+        }
+        flight.filter(|(fid, _, _)| *fid == id)
+    });
+    let Some((_, params, sent)) = done else {
+        return;
+    };
+    // A newer change made this run stale: drop it.
+    if with_engine(|e| e.params != params || e.pending_t0.is_some()) {
+        return;
+    }
+    let result = match get("error").as_string() {
+        Some(err) => Err(err),
+        None => {
+            let arr = js_sys::Float64Array::new(&get("data"));
+            Ok(crate::flat::unflatten(params, &arr.to_vec()))
+        }
+    };
+    let _ = sent;
+    finish(result, true, ms, None);
+}
+
+/// What went wrong in a run, and when, for the page's error line.
+pub fn describe(e: &SimError) -> String {
+    let what = match e {
+        SimError::Unreachable { .. } => "Unreachable start",
+        SimError::Singular { .. } => "Singular pose",
+        SimError::Diverged { .. } => "Divergence",
+        SimError::Params(_) => "Invalid parameters",
+        SimError::Cancelled { .. } => "Cancelled",
+    };
+    format!("{what}: {e}")
 }
 
 /// Shows a finished run (or its error, keeping the last good plots), updates the timings and the
 /// counters the tests wait on.
-fn finish(result: Result<Run, SimError>, exact: bool, sim_ms: f64, t0: Option<f64>) {
+fn finish(result: Result<Run, String>, exact: bool, sim_ms: f64, t0: Option<f64>) {
     let Some(ui) = ui() else { return };
     let mut draw_ms = 0.0;
     match result {
@@ -213,7 +337,7 @@ fn finish(result: Result<Run, SimError>, exact: bool, sim_ms: f64, t0: Option<f6
             });
             ui.metrics.set(m);
         }
-        Err(e) => {
+        Err(text) => {
             let note = if exact {
                 String::new()
             } else {
@@ -222,16 +346,8 @@ fn finish(result: Result<Run, SimError>, exact: bool, sim_ms: f64, t0: Option<f6
                     PREVIEW_DT * 1e3
                 )
             };
-            let what = match &e {
-                SimError::Unreachable { .. } => "Unreachable start",
-                SimError::Singular { .. } => "Singular pose",
-                SimError::Diverged { .. } => "Divergence",
-                SimError::Params(_) => "Invalid parameters",
-                SimError::Cancelled { .. } => "Cancelled",
-            };
-            ui.error.set(format!(
-                "{what}: {e}{note}. The plots show the last good run."
-            ));
+            ui.error
+                .set(format!("{text}{note}. The plots show the last good run."));
             if exact {
                 with_engine(|e| e.exact = None);
             }
@@ -478,28 +594,18 @@ pub fn start() {
     }
     leptos::mount::mount_to_body(move || view! { <App ui=ui/> });
     update_url(&params);
-    set_timeout(
-        move || {
-            let start = now_ms();
-            let result = simulate(&params);
-            let sim_ms = now_ms() - start;
-            finish(result, true, sim_ms, None);
-            if let Some(body) = web_sys::window()
-                .and_then(|w| w.document())
-                .and_then(|d| d.body())
-            {
-                let _ = body.dataset().set("ready", "1");
-            }
-            let _ = web_sys::window().map(|w| {
-                let cb = wasm_bindgen::closure::Closure::<dyn Fn()>::new(|| {
-                    draw_all();
-                });
-                let _ = w.add_event_listener_with_callback("resize", cb.as_ref().unchecked_ref());
-                cb.forget();
-            });
-        },
-        Duration::ZERO,
-    );
+    start_worker();
+    // The first run: a preview at once, the exact run from the worker right after.
+    with_engine(|e| {
+        e.scheduled = true;
+        e.settle = true;
+    });
+    set_timeout(process_pending, Duration::ZERO);
+    if let Some(w) = web_sys::window() {
+        let cb = wasm_bindgen::closure::Closure::<dyn Fn()>::new(draw_all);
+        let _ = w.add_event_listener_with_callback("resize", cb.as_ref().unchecked_ref());
+        cb.forget();
+    }
 }
 
 fn publish_init() {

@@ -7,7 +7,10 @@
 pub fn min_max(xs: &[f64], ys: &[f64], x0: f64, x1: f64, columns: usize) -> Vec<(f64, f64)> {
     let n = xs.len().min(ys.len());
     let finite = |i: usize| xs[i].is_finite() && ys[i].is_finite();
-    if n <= 2 * columns.max(1) || columns == 0 || !(x1 > x0) {
+    if n <= 2 * columns.max(1)
+        || columns == 0
+        || x1.partial_cmp(&x0) != Some(std::cmp::Ordering::Greater)
+    {
         return (0..n)
             .filter(|&i| finite(i))
             .map(|i| (xs[i], ys[i]))

@@ -10,6 +10,8 @@
 pub mod app;
 pub mod controls;
 pub mod downsample;
+pub mod fastcanvas;
+pub mod flat;
 pub mod plots;
 pub mod query;
 
@@ -34,4 +36,18 @@ pub fn simulate_csv(params_json: &str) -> Result<String, JsValue> {
     impedance_core::simulate(&p)
         .map(|r| r.to_csv())
         .map_err(|e| JsValue::from_str(&e.to_string()))
+}
+
+/// Runs a simulation from a JSON parameter file and returns its samples as one flat array (21
+/// numbers per sample, CSV column order): what the page's Web Worker calls.
+///
+/// # Errors
+/// The parameter or simulation error, described for the page (what, and when).
+#[wasm_bindgen]
+pub fn simulate_flat(params_json: &str) -> Result<Vec<f64>, JsValue> {
+    let p = impedance_core::Params::from_json(params_json)
+        .map_err(|e| JsValue::from_str(&format!("Invalid parameters: {e}")))?;
+    impedance_core::simulate(&p)
+        .map(|r| flat::flatten(&r))
+        .map_err(|e| JsValue::from_str(&app::describe(&e)))
 }

@@ -1,10 +1,10 @@
 //! What each plot shows (pure: built from a run, tested natively) and how it is drawn
 //! (plotters on an HTML canvas).
 
+use crate::fastcanvas::FastCanvas;
 use impedance_core::{Metrics, Run, Sample};
 use plotters::coord::combinators::IntoLogRange;
 use plotters::prelude::*;
-use plotters_canvas::CanvasBackend;
 
 use crate::downsample::min_max;
 
@@ -307,7 +307,7 @@ pub fn draw(
     spec: &ChartSpec,
     scale: f64,
 ) -> Result<(), String> {
-    let backend = CanvasBackend::with_canvas_object(canvas).ok_or("no 2D context")?;
+    let backend = FastCanvas::new(canvas).ok_or("no 2D context")?;
     let root = backend.into_drawing_area();
     root.fill(&WHITE).map_err(err)?;
     let (lo, hi) = y_range(spec);
@@ -330,7 +330,10 @@ pub fn draw(
             .y_desc(&spec.y_desc)
             .label_style(label_font)
             .axis_desc_style(desc_font)
-            .light_line_style(RGBColor(238, 238, 238))
+            .light_line_style(TRANSPARENT)
+            .bold_line_style(RGBColor(225, 228, 234))
+            .x_labels(6)
+            .y_labels(6)
             .x_label_formatter(&|v| tick(*v))
             .y_label_formatter(&|v| tick(*v))
             .draw()
@@ -346,7 +349,10 @@ pub fn draw(
             .y_desc(&spec.y_desc)
             .label_style(label_font)
             .axis_desc_style(desc_font)
-            .light_line_style(RGBColor(238, 238, 238))
+            .light_line_style(TRANSPARENT)
+            .bold_line_style(RGBColor(225, 228, 234))
+            .x_labels(6)
+            .y_labels(6)
             .x_label_formatter(&|v| tick(*v))
             .y_label_formatter(&|v| tick(*v))
             .draw()
@@ -364,8 +370,8 @@ pub fn arm_view(runs: &[&Run], aspect: f64) -> (f64, f64, f64, f64) {
     for run in runs {
         let l1 = run.params.plant.l1;
         for s in &run.samples {
-            let ex = l1 * libm_cos(s.q[0]);
-            let ey = l1 * libm_sin(s.q[0]);
+            let ex = l1 * f64::cos(s.q[0]);
+            let ey = l1 * f64::sin(s.q[0]);
             for (x, y) in [(ex, ey), (s.x[0], s.x[1]), (s.xd[0], s.xd[1])] {
                 if x.is_finite() && y.is_finite() {
                     x0 = x0.min(x);
@@ -395,13 +401,6 @@ pub fn arm_view(runs: &[&Run], aspect: f64) -> (f64, f64, f64, f64) {
     (x0, x1, y0, y1)
 }
 
-fn libm_cos(x: f64) -> f64 {
-    x.cos()
-}
-fn libm_sin(x: f64) -> f64 {
-    x.sin()
-}
-
 /// Draws the arm at sample `index` against the wall, with the end-effector path so far, the
 /// desired path, and the pinned run's path.
 pub fn draw_arm(
@@ -412,7 +411,7 @@ pub fn draw_arm(
     scale: f64,
 ) -> Result<(), String> {
     let aspect = f64::from(canvas.width()) / f64::from(canvas.height().max(1));
-    let backend = CanvasBackend::with_canvas_object(canvas).ok_or("no 2D context")?;
+    let backend = FastCanvas::new(canvas).ok_or("no 2D context")?;
     let root = backend.into_drawing_area();
     root.fill(&WHITE).map_err(err)?;
     let mut runs = vec![run];
@@ -442,7 +441,10 @@ pub fn draw_arm(
         .y_desc("y (m)")
         .label_style(("sans-serif", 13.0 * scale))
         .axis_desc_style(("sans-serif", 14.0 * scale))
-        .light_line_style(RGBColor(240, 240, 240))
+        .light_line_style(TRANSPARENT)
+        .bold_line_style(RGBColor(228, 230, 236))
+        .x_labels(8)
+        .y_labels(8)
         .x_label_formatter(&|v| tick(*v))
         .y_label_formatter(&|v| tick(*v))
         .draw()
@@ -505,8 +507,8 @@ pub fn draw_arm(
         .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 22, y)], actual));
     // The links, true lengths, at time t.
     let elbow = (
-        p.plant.l1 * libm_cos(now.q[0]),
-        p.plant.l1 * libm_sin(now.q[0]),
+        p.plant.l1 * f64::cos(now.q[0]),
+        p.plant.l1 * f64::sin(now.q[0]),
     );
     let tip = (now.x[0], now.x[1]);
     let link = RGBColor(50, 55, 65).stroke_width(w(7.0));

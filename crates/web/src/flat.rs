@@ -1,0 +1,52 @@
+//! A run as one flat array of numbers (21 per sample, CSV column order), to pass between the
+//! page and its Web Worker without loss: every `f64` crosses bit for bit.
+
+use impedance_core::record::COLUMNS;
+use impedance_core::{Params, Run, Sample};
+
+/// The samples of a run, row after row in CSV column order.
+pub fn flatten(run: &Run) -> Vec<f64> {
+    let mut out = Vec::with_capacity(run.samples.len() * COLUMNS);
+    for s in &run.samples {
+        out.extend_from_slice(&s.row());
+    }
+    out
+}
+
+/// The run of `params` back from [`flatten`]'s numbers (a trailing partial row is dropped).
+pub fn unflatten(params: Params, data: &[f64]) -> Run {
+    let samples = data
+        .chunks_exact(COLUMNS)
+        .map(|r| Sample {
+            t: r[0],
+            q: [r[1], r[2]],
+            qd: [r[3], r[4]],
+            x: [r[5], r[6]],
+            xd: [r[7], r[8]],
+            xt: [r[9], r[10]],
+            e: [r[11], r[12]],
+            fe: [r[13], r[14]],
+            tau: [r[15], r[16]],
+            s: [r[17], r[18]],
+            v: r[19],
+            eta: r[20],
+        })
+        .collect();
+    Run { params, samples }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use impedance_core::{simulate, Scenario};
+
+    #[test]
+    fn round_trip_is_exact() {
+        let mut p = Params::preset(Scenario::Paper4);
+        p.sim.duration = 0.3;
+        let run = simulate(&p).unwrap();
+        let back = unflatten(p, &flatten(&run));
+        assert_eq!(back, run);
+        assert_eq!(back.to_csv(), run.to_csv());
+    }
+}
