@@ -119,17 +119,24 @@ fn plots(dir: &Path, r: &Reproduced, pb: &indicatif::ProgressBar) -> Result<Vec<
     zoom.x_range = Some((zoom_from, p.sim.duration));
     zoom.y_range = Some(range_after(&[&e1, &e2], zoom_from, 0.01));
     zoom.series = full.series.clone();
+    let mut start = Panel::over_time(
+        "The first 0.2 s: the initial error set by the start pose",
+        "error (mm)",
+    );
+    start.x_range = Some((0.0, 0.2));
+    start.series = full.series.clone();
     let file = format!("{stem}-tracking-error.png");
     figure(
         &dir.join(&file),
         &format!("Sim {n}: tracking errors ({})", r.scenario.name()),
-        &[full, zoom],
+        &[full, start, zoom],
         WIDTH,
         PANEL_H,
     )?;
     out.push(FigureEntry {
         file,
-        shows: "tracking errors e1, e2 (mm), full run and a zoom after 0.5 s".into(),
+        shows: "tracking errors e1, e2 (mm): full run, the first 0.2 s, and a zoom after 0.5 s"
+            .into(),
         paper: format!("the tracking-error figure of Sim {n}"),
     });
     pb.inc(1);
