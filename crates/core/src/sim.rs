@@ -109,6 +109,7 @@ impl ClosedLoop {
     }
 
     /// [`ClosedLoop::eval`] with the time terms computed beforehand.
+    #[inline(always)]
     pub fn eval_at(&self, tt: &TimeTerms, s: &State) -> Result<(State, Outputs), EvalError> {
         let q = Vector2::new(s[0], s[1]);
         let qd = Vector2::new(s[2], s[3]);
