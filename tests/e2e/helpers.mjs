@@ -130,6 +130,15 @@ export async function snapshot(page) {
   });
 }
 
+/** Waits until some plot's pixels differ from `snap` (for redraws that do not count as runs). */
+export async function waitChanged(page, snap, timeout = 10_000) {
+  await page.waitForFunction(
+    (old) => [...document.querySelectorAll('canvas[data-plot]')].some((c) => old[c.dataset.plot] !== c.toDataURL()),
+    snap,
+    { timeout, polling: 100 },
+  );
+}
+
 /** Names of the plots whose pixels differ between two snapshots. */
 export function changed(a, b) {
   const names = new Set([...Object.keys(a), ...Object.keys(b)]);

@@ -3,7 +3,7 @@
 import { test, before, after } from 'node:test';
 import assert from 'node:assert/strict';
 import {
-  launch, openPage, snapshot, changed, redrawAfter, runs, waitRedraw, waitExact, setSlider, sliderValue,
+  launch, openPage, snapshot, changed, waitChanged, redrawAfter, runs, waitRedraw, waitExact, setSlider, sliderValue,
   numberValue, sameNumber, sliders, text, shot, download, query, PLOTS, SCENARIOS, T_RUN,
 } from './helpers.mjs';
 
@@ -159,10 +159,10 @@ test('a pinned run stays as a ghost', { timeout: 3 * T_RUN }, async () => {
   const { page, context } = await openPage(browser);
   try {
     const a = await snapshot(page);
-    // Pinning may redraw (the ghost over the same run) or not: let it finish either way.
+    // Pinning may redraw (the ghost over the same run), counted as a run or not: let it finish.
     const r0 = await runs(page);
     await page.click('#pin');
-    await waitRedraw(page, r0, { timeout: 2_000 }).catch(() => {});
+    await waitRedraw(page, r0, { timeout: 500 }).catch(() => {});
     const before = await runs(page);
     const v = await setSlider(page, 'controller.gamma', 40);
     await waitRedraw(page, before);
@@ -180,9 +180,12 @@ test('a pinned run stays as a ghost', { timeout: 3 * T_RUN }, async () => {
     const ghostIn = changed(noGhost, withGhost).filter((n) => n !== 'arm');
     assert.ok(ghostIn.length > 0, 'the ghost is drawn: the plots differ from the same run without a pin');
 
-    await redrawAfter(page, () => page.click('#unpin'));
+    // Unpinning redraws the same run without the ghost (not necessarily counted as a run).
+    await page.click('#unpin');
+    await waitChanged(page, withGhost).catch(() => {});
     const unpinned = await snapshot(page);
     assert.ok(changed(withGhost, unpinned).length > 0, 'unpin removes the ghost');
+    assert.deepEqual(changed(noGhost, unpinned).filter((n) => n !== 'arm'), [], 'unpinned = the run without a pin');
   } finally {
     await context.close();
   }
