@@ -476,10 +476,15 @@ impl ParamsBuilder {
 
     /// Adds every field of a JSON document (an object, nested as [`Params`]).
     pub fn merge_json_str(&mut self, text: &str) -> Result<(), ParamError> {
-        let value: Value = serde_json::from_str(text).map_err(|e| ParamError::Json {
-            line: e.line(),
-            column: e.column(),
-            message: e.to_string(),
+        let value: Value = serde_json::from_str(text).map_err(|e| {
+            // serde_json's message ends with its own " at line L column C": keep only the words.
+            let full = e.to_string();
+            let suffix = format!(" at line {} column {}", e.line(), e.column());
+            ParamError::Json {
+                line: e.line(),
+                column: e.column(),
+                message: full.strip_suffix(&suffix).unwrap_or(&full).to_string(),
+            }
         })?;
         if !value.is_object() {
             return Err(ParamError::WrongType {
