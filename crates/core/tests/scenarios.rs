@@ -8,11 +8,13 @@ mod common;
 
 use common::preset_run;
 use impedance_core::impedance::steady_state_force;
+use impedance_core::kinematics::{Links, Trig};
 use impedance_core::params::ControllerKind;
 use impedance_core::sim::{ClosedLoop, State, STATE_LEN};
 use impedance_core::{
     simulate, simulate_with_progress, Metrics, Params, Run, Sample, Scenario, SimError,
 };
+use nalgebra::Vector2;
 use wasm_bindgen_test::wasm_bindgen_test;
 
 #[wasm_bindgen_test(unsupported = test)]
@@ -351,6 +353,42 @@ fn contact_force_is_the_wall_law() {
         }
         assert!(Metrics::of(run).force_peak_n > 0.5, "{} touches", s.name());
     }
+}
+
+#[wasm_bindgen_test(unsupported = test)]
+fn contact_force_with_wall_damping() {
+    // Fe1 = max(0, k_w (X1 - x_w) + b_w X1dot) when X1 > x_w, X1dot = (J qd)_1.
+    let mut p = Params::preset(Scenario::Paper3);
+    p.wall.damping = 20.0;
+    p.sim.duration = 1.0;
+    let run = simulate(&p).unwrap();
+    let l = Links {
+        l1: p.plant.l1,
+        l2: p.plant.l2,
+    };
+    let mut damped = 0;
+    for smp in &run.samples {
+        let trig = Trig::new(&Vector2::new(smp.q[0], smp.q[1]));
+        let xdot = l.jacobian(&trig) * Vector2::new(smp.qd[0], smp.qd[1]);
+        let expect = if smp.x[0] > p.wall.position {
+            (p.wall.stiffness * (smp.x[0] - p.wall.position) + p.wall.damping * xdot[0]).max(0.0)
+        } else {
+            0.0
+        };
+        assert!(
+            (smp.fe[0] - expect).abs() < 1e-9 * (1.0 + expect),
+            "t = {}: fe1 {} vs {expect}",
+            smp.t,
+            smp.fe[0]
+        );
+        if smp.x[0] > p.wall.position && (p.wall.damping * xdot[0]).abs() > 1e-3 {
+            damped += 1;
+        }
+    }
+    assert!(
+        damped > 10,
+        "the damping term mattered in only {damped} samples"
+    );
 }
 
 #[wasm_bindgen_test(unsupported = test)]
