@@ -103,7 +103,10 @@ fn add_message(m: String) {
 fn change_params(new: Params, t0: f64, settle: bool) {
     let Some(ui) = ui() else { return };
     let same = with_engine(|e| e.params == new);
-    update_url(&new);
+    // history.replaceState costs milliseconds: while a slider moves, the URL follows when it rests.
+    if settle {
+        update_url(&new);
+    }
     if same && !settle {
         return;
     }
@@ -168,7 +171,9 @@ fn process_pending() {
             let _ = body.dataset().set("ready", "1");
         }
     }
-    if !is_exact {
+    if is_exact {
+        update_url(&params);
+    } else {
         schedule_refine(if settle {
             Duration::ZERO
         } else {
@@ -182,6 +187,9 @@ fn refine() {
         e.refine = None;
         (e.params.clone(), e.pending_t0.is_some())
     });
+    if !pending {
+        update_url(&params);
+    }
     if pending || with_engine(|e| e.exact.is_some()) {
         return;
     }
@@ -326,7 +334,7 @@ fn finish(result: Result<Run, String>, exact: bool, sim_ms: f64, t0: Option<f64>
             if !ui.playing.get_untracked() || ui.index.get_untracked() >= n {
                 ui.index.set(n.saturating_sub(1));
             }
-            draw_all();
+            draw_all_of(exact);
             draw_ms = now_ms() - start;
             ui.error.set(String::new());
             ui.exact.set(exact);
@@ -346,10 +354,21 @@ fn finish(result: Result<Run, String>, exact: bool, sim_ms: f64, t0: Option<f64>
                     PREVIEW_DT * 1e3
                 )
             };
-            ui.error
-                .set(format!("{text}{note}. The plots show the last good run."));
+            let has_run = with_engine(|e| e.shown.is_some());
+            let tail = if has_run {
+                " The plots show the last good run."
+            } else {
+                " There is no earlier good run to show: change a parameter or reset to the paper's values."
+            };
+            ui.error.set(format!("{text}{note}.{tail}"));
             if exact {
                 with_engine(|e| e.exact = None);
+                // Plots left stale by previews now show the last good run too.
+                if DIRTY.with(|d| !d.borrow().is_empty()) {
+                    let start = now_ms();
+                    draw_all_of(true);
+                    draw_ms = now_ms() - start;
+                }
             }
         }
     }
@@ -385,6 +404,14 @@ fn publish(runs: u64, sim_ms: f64, draw_ms: f64, exact: bool, latency: Option<f6
     set("lastDrawMs", draw_ms.into());
     set("exact", exact.into());
     set("runs", (runs as f64).into());
+    let per_plot = js_sys::Object::new();
+    PLOT_MS.with(|p| {
+        for (name, ms) in p.borrow().iter() {
+            let _ =
+                js_sys::Reflect::set(&per_plot, &JsValue::from_str(name), &JsValue::from_f64(*ms));
+        }
+    });
+    set("plotMs", per_plot.into());
     let key = if latency.is_some() {
         "latencies"
     } else {
@@ -435,22 +462,129 @@ fn fit(c: &web_sys::HtmlCanvasElement, scale: f64) {
     }
 }
 
-fn draw_all() {
+thread_local! {
+    /// The plots inside (or near) the viewport; `None` when there is no IntersectionObserver
+    /// (every plot counts as visible).
+    static VISIBLE: RefCell<Option<std::collections::HashSet<String>>> = const { RefCell::new(None) };
+    /// Plots skipped by a partial redraw: drawn when they scroll in (or by the next full one).
+    static DIRTY: RefCell<std::collections::HashSet<String>> = RefCell::new(Default::default());
+    /// How long the last redraw of each plot took, ms (published as `__impedanceLab.plotMs`).
+    static PLOT_MS: RefCell<Vec<(&'static str, f64)>> = const { RefCell::new(Vec::new()) };
+    static OBSERVER: RefCell<Option<Observer>> = const { RefCell::new(None) };
+}
+
+/// The IntersectionObserver of the plots and its callback (kept alive with it).
+type Observer = (
+    web_sys::IntersectionObserver,
+    wasm_bindgen::closure::Closure<dyn FnMut(js_sys::Array)>,
+);
+
+fn is_visible(name: &str) -> bool {
+    VISIBLE.with(|v| v.borrow().as_ref().is_none_or(|v| v.contains(name)))
+}
+
+/// Watches which plots are on screen (with a margin of half a screen): a preview redraws only
+/// those, and a plot left stale draws itself when it scrolls in.
+fn observe_plots() {
+    let Some(doc) = web_sys::window().and_then(|w| w.document()) else {
+        return;
+    };
+    let cb = wasm_bindgen::closure::Closure::<dyn FnMut(js_sys::Array)>::new(
+        |entries: js_sys::Array| {
+            let mut stale = Vec::new();
+            VISIBLE.with(|v| {
+                let mut v = v.borrow_mut();
+                let set = v.get_or_insert_with(Default::default);
+                for e in entries.iter() {
+                    let Ok(e) = e.dyn_into::<web_sys::IntersectionObserverEntry>() else {
+                        continue;
+                    };
+                    let Some(name) = e.target().get_attribute("data-plot") else {
+                        continue;
+                    };
+                    if e.is_intersecting() {
+                        if DIRTY.with(|d| d.borrow().contains(&name)) {
+                            stale.push(name.clone());
+                        }
+                        set.insert(name);
+                    } else {
+                        set.remove(&name);
+                    }
+                }
+            });
+            for name in stale {
+                draw_plot(&name);
+            }
+        },
+    );
+    let opts = web_sys::IntersectionObserverInit::new();
+    opts.set_root_margin("50% 0px 50% 0px");
+    let Ok(obs) =
+        web_sys::IntersectionObserver::new_with_options(cb.as_ref().unchecked_ref(), &opts)
+    else {
+        return;
+    };
+    VISIBLE.with(|v| *v.borrow_mut() = Some(Default::default()));
+    for name in PLOTS {
+        if let Ok(Some(el)) = doc.query_selector(&format!("canvas[data-plot=\"{name}\"]")) {
+            obs.observe(&el);
+        }
+    }
+    OBSERVER.with(|o| *o.borrow_mut() = Some((obs, cb)));
+}
+
+/// Redraws one plot of the shown run (if it has a canvas).
+fn draw_plot(name: &str) {
     let scale = dpr();
+    let Some(name) = PLOTS.into_iter().find(|n| *n == name) else {
+        return;
+    };
     with_engine(|e| {
         let Some(run) = e.shown.as_ref() else { return };
-        for name in PLOTS {
-            if let Some(c) = canvas(name) {
-                fit(&c, scale);
-                let columns = (c.width() as usize).max(50);
-                let spec = plots::chart(name, run, e.ghost.as_ref(), columns);
-                if let Err(err) = plots::draw(c, &spec, scale) {
-                    web_sys::console::warn_1(&format!("plot {name}: {err}").into());
-                }
+        let Some(c) = canvas(name) else { return };
+        let start = now_ms();
+        fit(&c, scale);
+        let columns = (c.width() as usize).max(50);
+        let spec = plots::chart(name, run, e.ghost.as_ref(), columns);
+        if let Err(err) = plots::draw(c, &spec, scale) {
+            web_sys::console::warn_1(&format!("plot {name}: {err}").into());
+        }
+        DIRTY.with(|d| d.borrow_mut().remove(name));
+        let ms = now_ms() - start;
+        PLOT_MS.with(|p| {
+            let mut p = p.borrow_mut();
+            match p.iter_mut().find(|(n, _)| *n == name) {
+                Some(slot) => slot.1 = ms,
+                None => p.push((name, ms)),
             }
+        });
+    });
+}
+
+/// Redraws the arm and the plots: every plot when `full`, else only those on screen (the others
+/// are marked stale and drawn when they scroll in).
+fn draw_all_of(full: bool) {
+    for name in PLOTS {
+        if full || is_visible(name) {
+            draw_plot(name);
+        } else {
+            DIRTY.with(|d| d.borrow_mut().insert(name.to_string()));
+        }
+    }
+    let start = now_ms();
+    draw_arm();
+    let ms = now_ms() - start;
+    PLOT_MS.with(|p| {
+        let mut p = p.borrow_mut();
+        match p.iter_mut().find(|(n, _)| *n == "arm") {
+            Some(slot) => slot.1 = ms,
+            None => p.push(("arm", ms)),
         }
     });
-    draw_arm();
+}
+
+fn draw_all() {
+    draw_all_of(true);
 }
 
 fn draw_arm() {
@@ -546,6 +680,9 @@ fn export_csv() {
 }
 
 fn export_png(name: &str) {
+    if DIRTY.with(|d| d.borrow().contains(name)) {
+        draw_plot(name);
+    }
     if let Some(c) = canvas(name) {
         match c.to_data_url() {
             Ok(url) => download(&format!("impedance-lab-{name}.png"), &url),
@@ -594,6 +731,7 @@ pub fn start() {
     }
     leptos::mount::mount_to_body(move || view! { <App ui=ui/> });
     update_url(&params);
+    observe_plots();
     start_worker();
     // The first run: a preview at once, the exact run from the worker right after.
     with_engine(|e| {

@@ -12,6 +12,11 @@ use web_sys::{CanvasRenderingContext2d, HtmlCanvasElement};
 
 type Error = <CanvasBackend as DrawingBackend>::ErrorType;
 
+thread_local! {
+    /// The SVG path text of [`FastCanvas::draw_path`], reused between calls.
+    static PATH: std::cell::RefCell<String> = std::cell::RefCell::new(String::with_capacity(1 << 14));
+}
+
 /// [`CanvasBackend`] with fast text measurement.
 pub struct FastCanvas {
     inner: CanvasBackend,
@@ -67,12 +72,44 @@ impl DrawingBackend for FastCanvas {
     ) -> Result<(), DrawingErrorKind<Error>> {
         self.inner.draw_rect(a, b, style, fill)
     }
+    /// One `Path2D` built from an SVG path string: a single call into the canvas for a whole
+    /// series instead of one `lineTo` per point (the calls across the WebAssembly boundary were
+    /// most of a redraw's time).
     fn draw_path<S: BackendStyle, I: IntoIterator<Item = BackendCoord>>(
         &mut self,
         path: I,
         style: &S,
     ) -> Result<(), DrawingErrorKind<Error>> {
-        self.inner.draw_path(path, style)
+        use std::fmt::Write;
+        if style.color().alpha == 0.0 {
+            return Ok(());
+        }
+        let svg = PATH.with(|buf| {
+            let mut buf = buf.borrow_mut();
+            buf.clear();
+            let mut last = None;
+            for (x, y) in path {
+                if last == Some((x, y)) {
+                    continue;
+                }
+                let cmd = if last.is_none() { 'M' } else { 'L' };
+                let _ = write!(buf, "{cmd}{x} {y}");
+                last = Some((x, y));
+            }
+            (last.is_some()).then(|| web_sys::Path2d::new_with_path_string(&buf).ok())
+        });
+        let Some(Some(p2d)) = svg else {
+            return Ok(());
+        };
+        let c = style.color();
+        self.context.set_stroke_style_str(&format!(
+            "rgba({},{},{},{})",
+            c.rgb.0, c.rgb.1, c.rgb.2, c.alpha
+        ));
+        self.context.set_line_width(f64::from(style.stroke_width()));
+        self.context.set_line_join("round");
+        self.context.stroke_with_path(&p2d);
+        Ok(())
     }
     fn draw_circle<S: BackendStyle>(
         &mut self,

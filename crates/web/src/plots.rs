@@ -258,46 +258,101 @@ fn err<E: std::fmt::Debug>(e: E) -> String {
     format!("{e:?}")
 }
 
+/// A legend in the upper right corner of `area` (pixel coordinates). Drawn by hand: plotters'
+/// own series labels measure their text through the page's DOM (a forced layout per entry).
+fn draw_legend<DB: DrawingBackend>(
+    area: &DrawingArea<DB, plotters::coord::Shift>,
+    entries: &[(&str, ShapeStyle, bool)],
+    scale: f64,
+) -> Result<(), String> {
+    if entries.is_empty() {
+        return Ok(());
+    }
+    let px = |k: f64| (k * scale).round() as i32;
+    let font = TextStyle::from(("sans-serif", 14.0 * scale).into_font());
+    let mut text_w = 0;
+    for (label, _, _) in entries {
+        let (w, _) = area.estimate_text_size(label, &font).map_err(err)?;
+        text_w = text_w.max(w as i32);
+    }
+    let (aw, _) = area.dim_in_pixel();
+    let (seg, gap, pad, row) = (px(22.0), px(7.0), px(6.0), px(19.0));
+    let box_w = pad * 2 + seg + gap + text_w;
+    let box_h = pad * 2 + row * entries.len() as i32;
+    let x0 = aw as i32 - box_w - px(6.0);
+    let y0 = px(6.0);
+    area.draw(&Rectangle::new(
+        [(x0, y0), (x0 + box_w, y0 + box_h)],
+        WHITE.mix(0.85).filled(),
+    ))
+    .map_err(err)?;
+    area.draw(&Rectangle::new(
+        [(x0, y0), (x0 + box_w, y0 + box_h)],
+        BLACK.mix(0.3),
+    ))
+    .map_err(err)?;
+    let anchor = plotters::style::text_anchor::Pos::new(
+        plotters::style::text_anchor::HPos::Left,
+        plotters::style::text_anchor::VPos::Center,
+    );
+    for (k, (label, style, dashed)) in entries.iter().enumerate() {
+        let y = y0 + pad + row * k as i32 + row / 2;
+        let x = x0 + pad;
+        if *dashed {
+            let d = seg / 3;
+            for j in [0, 2] {
+                area.draw(&PathElement::new(
+                    vec![(x + d * j, y), (x + d * (j + 1), y)],
+                    *style,
+                ))
+                .map_err(err)?;
+            }
+        } else {
+            area.draw(&PathElement::new(vec![(x, y), (x + seg, y)], *style))
+                .map_err(err)?;
+        }
+        area.draw(&Text::new(
+            label.to_string(),
+            (x + seg + gap, y),
+            font.clone().color(&BLACK).pos(anchor),
+        ))
+        .map_err(err)?;
+    }
+    Ok(())
+}
+
 macro_rules! draw_lines {
     ($chart:ident, $spec:ident, $scale:ident, $lo:expr) => {{
         let lo = $lo;
+        let mut entries: Vec<(&str, ShapeStyle, bool)> = Vec::new();
         for l in &$spec.ghost {
             let pts: Vec<(f64, f64)> = l.points.iter().map(|&(t, y)| (t, y.max(lo))).collect();
             let style = l.color.mix(0.55).stroke_width((3.0 * $scale) as u32);
-            let s = $chart
+            $chart
                 .draw_series(LineSeries::new(pts, style))
                 .map_err(err)?;
             if !l.label.is_empty() {
-                s.label(l.label.clone())
-                    .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 22, y)], style));
+                entries.push((l.label.as_str(), style, false));
             }
         }
         for l in &$spec.lines {
             let pts: Vec<(f64, f64)> = l.points.iter().map(|&(t, y)| (t, y.max(lo))).collect();
             let style = l.color.stroke_width((2.0 * $scale).max(1.0) as u32);
-            let s = if l.dashed {
+            if l.dashed {
                 let dash = (8.0 * $scale) as u32;
                 $chart
                     .draw_series(DashedLineSeries::new(pts, dash, dash / 2, style))
-                    .map_err(err)?
+                    .map_err(err)?;
             } else {
                 $chart
                     .draw_series(LineSeries::new(pts, style))
-                    .map_err(err)?
-            };
+                    .map_err(err)?;
+            }
             if !l.label.is_empty() {
-                s.label(l.label.clone())
-                    .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 22, y)], style));
+                entries.push((l.label.as_str(), style, l.dashed));
             }
         }
-        $chart
-            .configure_series_labels()
-            .position(SeriesLabelPosition::UpperRight)
-            .background_style(WHITE.mix(0.85))
-            .border_style(BLACK.mix(0.3))
-            .label_font(("sans-serif", 14.0 * $scale))
-            .draw()
-            .map_err(err)?;
+        draw_legend(&$chart.plotting_area().strip_coord_spec(), &entries, $scale)?;
     }};
 }
 
@@ -410,7 +465,6 @@ pub fn draw_arm(
     index: usize,
     scale: f64,
 ) -> Result<(), String> {
-    let aspect = f64::from(canvas.width()) / f64::from(canvas.height().max(1));
     let backend = FastCanvas::new(canvas).ok_or("no 2D context")?;
     let root = backend.into_drawing_area();
     root.fill(&WHITE).map_err(err)?;
@@ -418,21 +472,75 @@ pub fn draw_arm(
     if let Some(g) = ghost {
         runs.push(g);
     }
-    let plot_aspect = aspect * 0.92;
-    let (x0, x1, y0, y1) = arm_view(&runs, plot_aspect);
     let n = run.samples.len();
     let i = index.min(n.saturating_sub(1));
     let Some(now) = run.samples.get(i) else {
         return Ok(());
     };
-    let mut chart = ChartBuilder::on(&root)
-        .caption(
-            format!("The arm to scale at t = {:.3} s", now.t),
+    let p = &run.params;
+    let w = |k: f64| ((k * scale).max(1.0)) as u32;
+    let px = |k: f64| (k * scale).round() as i32;
+
+    // The legend's entries: (text, colour, line width, dashed).
+    let mut legend: Vec<(String, RGBAColor, u32, bool)> = Vec::new();
+    if p.wall.enabled {
+        legend.push((
+            format!(
+                "wall x_w = {} m, k_w = {} N/m",
+                p.wall.position, p.wall.stiffness
+            ),
+            RED.to_rgba(),
+            w(3.0),
+            false,
+        ));
+    }
+    if ghost.is_some() {
+        legend.push((
+            "pinned run: end-effector path".into(),
+            GHOST.mix(0.55),
+            w(3.0),
+            false,
+        ));
+    }
+    legend.push(("desired path Xd".into(), ORANGE.to_rgba(), w(2.0), true));
+    legend.push(("end-effector path X".into(), BLUE.to_rgba(), w(2.0), false));
+    legend.push((
+        "links at time t".into(),
+        RGBColor(50, 55, 65).to_rgba(),
+        w(7.0),
+        false,
+    ));
+
+    // The title on top, the legend in its own strip (right when the canvas is wide, else below),
+    // so it never covers the arm or its base.
+    let area = root
+        .titled(
+            &format!("The arm to scale at t = {:.3} s", now.t),
             ("sans-serif", 17.0 * scale),
         )
-        .margin((8.0 * scale) as u32)
-        .x_label_area_size((34.0 * scale) as u32)
-        .y_label_area_size((50.0 * scale) as u32)
+        .map_err(err)?;
+    let (aw, ah) = area.dim_in_pixel();
+    let row = px(21.0);
+    let wide = f64::from(aw) > 1.6 * f64::from(ah);
+    let (plot_area, legend_area) = if wide {
+        let lw = px(265.0).min(aw as i32 / 3);
+        area.split_horizontally(aw as i32 - lw)
+    } else {
+        let lh = row * legend.len() as i32 + px(10.0);
+        area.split_vertically(ah as i32 - lh)
+    };
+    let margin = (8.0 * scale) as u32;
+    let x_area = (46.0 * scale) as u32;
+    let y_area = (56.0 * scale) as u32;
+    let (pw, ph) = plot_area.dim_in_pixel();
+    // Equal metres per pixel on both axes: the view box takes the plotting area's own aspect.
+    let inner_w = f64::from(pw.saturating_sub(2 * margin + y_area).max(1));
+    let inner_h = f64::from(ph.saturating_sub(2 * margin + x_area).max(1));
+    let (x0, x1, y0, y1) = arm_view(&runs, inner_w / inner_h);
+    let mut chart = ChartBuilder::on(&plot_area)
+        .margin(margin)
+        .x_label_area_size(x_area)
+        .y_label_area_size(y_area)
         .build_cartesian_2d(x0..x1, y0..y1)
         .map_err(err)?;
     chart
@@ -449,8 +557,6 @@ pub fn draw_arm(
         .y_label_formatter(&|v| tick(*v))
         .draw()
         .map_err(err)?;
-    let p = &run.params;
-    let w = |k: f64| ((k * scale).max(1.0)) as u32;
     if p.wall.enabled {
         let xw = p.wall.position;
         chart
@@ -459,52 +565,44 @@ pub fn draw_arm(
                 RED.mix(0.08).filled(),
             )))
             .map_err(err)?;
-        let style = RED.stroke_width(w(3.0));
         chart
-            .draw_series(LineSeries::new(vec![(xw, y0), (xw, y1)], style))
-            .map_err(err)?
-            .label(format!("wall x_w = {xw} m, k_w = {} N/m", p.wall.stiffness))
-            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 22, y)], style));
+            .draw_series(LineSeries::new(
+                vec![(xw, y0), (xw, y1)],
+                RED.stroke_width(w(3.0)),
+            ))
+            .map_err(err)?;
     }
     let stride = (n / 1500).max(1);
     let path = |r: &Run, f: fn(&Sample) -> (f64, f64), upto: usize| -> Vec<(f64, f64)> {
         r.samples
             .iter()
-            .take(upto + 1)
+            .take(upto.saturating_add(1))
             .step_by(stride)
             .map(f)
+            .filter(|(x, y)| x.is_finite() && y.is_finite())
             .collect()
     };
     if let Some(g) = ghost {
-        let style = GHOST.mix(0.55).stroke_width(w(3.0));
         chart
             .draw_series(LineSeries::new(
                 path(g, |s| (s.x[0], s.x[1]), usize::MAX),
-                style,
+                GHOST.mix(0.55).stroke_width(w(3.0)),
             ))
-            .map_err(err)?
-            .label("pinned run: end-effector path")
-            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 22, y)], style));
+            .map_err(err)?;
     }
-    let desired = ORANGE.stroke_width(w(2.0));
     chart
         .draw_series(DashedLineSeries::new(
             path(run, |s| (s.xd[0], s.xd[1]), usize::MAX),
             w(6.0),
             w(4.0),
-            desired,
+            ORANGE.stroke_width(w(2.0)),
         ))
-        .map_err(err)?
-        .label("desired path Xd")
-        .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 22, y)], desired));
-    let actual = BLUE.stroke_width(w(2.0));
+        .map_err(err)?;
     let mut so_far = path(run, |s| (s.x[0], s.x[1]), i);
     so_far.push((now.x[0], now.x[1]));
     chart
-        .draw_series(LineSeries::new(so_far, actual))
-        .map_err(err)?
-        .label("end-effector path X")
-        .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 22, y)], actual));
+        .draw_series(LineSeries::new(so_far, BLUE.stroke_width(w(2.0))))
+        .map_err(err)?;
     // The links, true lengths, at time t.
     let elbow = (
         p.plant.l1 * f64::cos(now.q[0]),
@@ -552,14 +650,46 @@ pub fn draw_arm(
             )))
             .map_err(err)?;
     }
-    chart
-        .configure_series_labels()
-        .position(SeriesLabelPosition::LowerLeft)
-        .background_style(WHITE.mix(0.85))
-        .border_style(BLACK.mix(0.3))
-        .label_font(("sans-serif", 14.0 * scale))
-        .draw()
-        .map_err(err)?;
+    // The legend, in its strip.
+    let font = ("sans-serif", 14.0 * scale).into_font();
+    let top = if wide { px(14.0) } else { px(4.0) };
+    let left = if wide { px(8.0) } else { px(70.0) };
+    for (k, (label, color, width, dashed)) in legend.iter().enumerate() {
+        let y = top + row * k as i32 + row / 2;
+        let style = ShapeStyle {
+            color: *color,
+            filled: false,
+            stroke_width: *width,
+        };
+        let seg = px(24.0);
+        if *dashed {
+            let d = seg / 3;
+            for j in [0, 2] {
+                legend_area
+                    .draw(&PathElement::new(
+                        vec![(left + d * j, y), (left + d * (j + 1), y)],
+                        style,
+                    ))
+                    .map_err(err)?;
+            }
+        } else {
+            legend_area
+                .draw(&PathElement::new(vec![(left, y), (left + seg, y)], style))
+                .map_err(err)?;
+        }
+        legend_area
+            .draw(&Text::new(
+                label.clone(),
+                (left + seg + px(8.0), y),
+                font.clone()
+                    .color(&BLACK)
+                    .pos(plotters::style::text_anchor::Pos::new(
+                        plotters::style::text_anchor::HPos::Left,
+                        plotters::style::text_anchor::VPos::Center,
+                    )),
+            ))
+            .map_err(err)?;
+    }
     root.present().map_err(err)?;
     Ok(())
 }
