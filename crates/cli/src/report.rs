@@ -209,7 +209,8 @@ fn explanations(r: &Reproduced) -> Vec<String> {
         out.push(format!(
             "**Force**: the paper plots the contact force against a desired {desired} N, but its own pure impedance (15) (F_ref = 0) settles at \
              k_w Kd (cx - x_w) / (Kd + k_w) = {ana:.3} N (MODEL.md Section 4); our mean over the last second is {:.3} N ({rel:+.1} % from the analytic value: \
-             the analytic value assumes perfect tracking X = X~d, while the finite robust gains leave a steady error e1 of some tens of micrometres \
+             the analytic value assumes a filter at rest and perfect tracking X = X~d, while here the motion along y keeps modulating the force \
+             over the 1 s window (about half a period of the 3 rad/s trajectory) and the finite robust gains leave a steady error e1 of about 15 micrometres \
              against the unmodelled friction and disturbance Td; with an ideal plant (estimate = plant, no friction, no Td) the run settles within 1e-7 N of it). The peak of {:.3} N is the impact of the arm reaching the wall.",
             m.force_steady_n, m.force_peak_n
         ));
