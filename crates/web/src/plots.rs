@@ -239,7 +239,8 @@ pub fn y_range(spec: &ChartSpec) -> (f64, f64) {
 /// Tick label text: compact, without float noise.
 pub fn tick(v: f64) -> String {
     let a = v.abs();
-    if a == 0.0 {
+    // Below 1e-12 is float noise of a tick near zero (e.g. -6e-17).
+    if a < 1e-12 {
         "0".into()
     } else if !(1e-3..1e5).contains(&a) {
         format!("{v:.0e}")
@@ -521,9 +522,15 @@ pub fn draw_arm(
         .map_err(err)?;
     let (aw, ah) = area.dim_in_pixel();
     let row = px(21.0);
-    let wide = f64::from(aw) > 1.6 * f64::from(ah);
+    let font = TextStyle::from(("sans-serif", 14.0 * scale).into_font());
+    let mut text_w = 0;
+    for (label, ..) in &legend {
+        let (tw, _) = area.estimate_text_size(label, &font).map_err(err)?;
+        text_w = text_w.max(tw as i32);
+    }
+    let lw = px(8.0 + 24.0 + 8.0 + 10.0) + text_w;
+    let wide = f64::from(aw) > 1.6 * f64::from(ah) && lw <= aw as i32 * 2 / 5;
     let (plot_area, legend_area) = if wide {
-        let lw = px(265.0).min(aw as i32 / 3);
         area.split_horizontally(aw as i32 - lw)
     } else {
         let lh = row * legend.len() as i32 + px(10.0);
@@ -643,15 +650,23 @@ pub fn draw_arm(
         .map_err(err)?;
     if now.fe[0] > 0.0 {
         chart
-            .draw_series(std::iter::once(Text::new(
-                format!("Fe1 = {:.2} N", now.fe[0]),
-                (tip.0, tip.1),
-                ("sans-serif", 15.0 * scale).into_font().color(&RED),
-            )))
+            .draw_series(std::iter::once(
+                EmptyElement::at(tip)
+                    + Text::new(
+                        format!("Fe1 = {:.2} N", now.fe[0]),
+                        (px(-10.0), px(12.0)),
+                        // Left of the contact point: the wall's side may be a few pixels wide.
+                        TextStyle::from(("sans-serif", 15.0 * scale).into_font())
+                            .color(&RED)
+                            .pos(plotters::style::text_anchor::Pos::new(
+                                plotters::style::text_anchor::HPos::Right,
+                                plotters::style::text_anchor::VPos::Top,
+                            )),
+                    ),
+            ))
             .map_err(err)?;
     }
     // The legend, in its strip.
-    let font = ("sans-serif", 14.0 * scale).into_font();
     let top = if wide { px(14.0) } else { px(4.0) };
     let left = if wide { px(8.0) } else { px(70.0) };
     for (k, (label, color, width, dashed)) in legend.iter().enumerate() {
@@ -744,5 +759,6 @@ mod tests {
         assert_eq!(tick(1e-7), "1e-7");
         assert_eq!(tick(-0.0000001), "-1e-7");
         assert_eq!(tick(0.1 + 0.2), "0.3");
+        assert_eq!(tick(-6e-17), "0");
     }
 }
