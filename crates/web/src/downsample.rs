@@ -6,45 +6,60 @@
 /// Non-finite samples are skipped. Short series (at most two points per column) are returned whole.
 pub fn min_max(xs: &[f64], ys: &[f64], x0: f64, x1: f64, columns: usize) -> Vec<(f64, f64)> {
     let n = xs.len().min(ys.len());
-    let finite = |i: usize| xs[i].is_finite() && ys[i].is_finite();
+    min_max_by(n, |i| xs[i], |i| ys[i], x0, x1, columns)
+}
+
+/// [`min_max`] over `n` points given by accessors, so a caller need not copy its samples into
+/// two vectors first.
+pub fn min_max_by(
+    n: usize,
+    x: impl Fn(usize) -> f64,
+    y: impl Fn(usize) -> f64,
+    x0: f64,
+    x1: f64,
+    columns: usize,
+) -> Vec<(f64, f64)> {
+    let finite = |i: usize| x(i).is_finite() && y(i).is_finite();
     if n <= 2 * columns.max(1)
         || columns == 0
         || x1.partial_cmp(&x0) != Some(std::cmp::Ordering::Greater)
     {
         return (0..n)
             .filter(|&i| finite(i))
-            .map(|i| (xs[i], ys[i]))
+            .map(|i| (x(i), y(i)))
             .collect();
     }
     let width = (x1 - x0) / columns as f64;
     let mut out = Vec::with_capacity(2 * columns + 2);
-    // The current column and the indices of its minimum and maximum.
-    let mut current: Option<(i64, usize, usize)> = None;
     let flush = |out: &mut Vec<(f64, f64)>, lo: usize, hi: usize| {
         let (a, b) = if lo <= hi { (lo, hi) } else { (hi, lo) };
-        out.push((xs[a], ys[a]));
+        out.push((x(a), y(a)));
         if b != a {
-            out.push((xs[b], ys[b]));
+            out.push((x(b), y(b)));
         }
     };
+    // The current column, the indices of its minimum and maximum and their values.
+    let mut cur: Option<(i64, usize, usize, f64, f64)> = None;
     for i in 0..n {
-        if !finite(i) {
+        let (xi, yi) = (x(i), y(i));
+        if !(xi.is_finite() && yi.is_finite()) {
             continue;
         }
-        let col = ((xs[i] - x0) / width).floor() as i64;
-        match current {
-            Some((c, lo, hi)) if c == col => {
-                let lo = if ys[i] < ys[lo] { i } else { lo };
-                let hi = if ys[i] > ys[hi] { i } else { hi };
-                current = Some((c, lo, hi));
+        let col = ((xi - x0) / width).floor() as i64;
+        cur = match cur {
+            Some((c, lo, hi, ylo, yhi)) if c == col => {
+                let (lo, ylo) = if yi < ylo { (i, yi) } else { (lo, ylo) };
+                let (hi, yhi) = if yi > yhi { (i, yi) } else { (hi, yhi) };
+                Some((c, lo, hi, ylo, yhi))
             }
-            Some((_, lo, hi)) => {
+            Some((_, lo, hi, _, _)) => {
                 flush(&mut out, lo, hi);
-                current = Some((col, i, i));
+                Some((col, i, i, yi, yi))
             }
-            None => current = Some((col, i, i)),
-        }
+            None => Some((col, i, i, yi, yi)),
+        };
     }
+    let current = cur.map(|(c, lo, hi, _, _)| (c, lo, hi));
     if let Some((_, lo, hi)) = current {
         flush(&mut out, lo, hi);
     }

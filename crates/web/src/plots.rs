@@ -6,7 +6,7 @@ use impedance_core::{Metrics, Run, Sample};
 use plotters::coord::combinators::IntoLogRange;
 use plotters::prelude::*;
 
-use crate::downsample::min_max;
+use crate::downsample::min_max_by;
 
 /// The names of the plots, as in `data-plot="NAME"` (the arm is drawn by [`draw_arm`]).
 pub const PLOTS: [&str; 7] = ["x1", "x2", "error", "force", "torque", "sliding", "eta"];
@@ -57,9 +57,8 @@ pub struct ChartSpec {
 type Pick = fn(&Sample) -> f64;
 
 fn series(run: &Run, f: Pick, columns: usize, t_max: f64) -> Vec<(f64, f64)> {
-    let t: Vec<f64> = run.samples.iter().map(|s| s.t).collect();
-    let y: Vec<f64> = run.samples.iter().map(f).collect();
-    min_max(&t, &y, 0.0, t_max, columns)
+    let s = &run.samples;
+    min_max_by(s.len(), |i| s[i].t, |i| f(&s[i]), 0.0, t_max, columns)
 }
 
 fn level(label: String, color: RGBColor, v: f64, t_max: f64) -> Line {
