@@ -334,7 +334,8 @@ fn finish(result: Result<Run, String>, exact: bool, sim_ms: f64, t0: Option<f64>
             if !ui.playing.get_untracked() || ui.index.get_untracked() >= n {
                 ui.index.set(n.saturating_sub(1));
             }
-            draw_all_of(exact);
+            // On screen now; the plots off screen in the following tasks (see `drain_stale`).
+            draw_all_of(false);
             draw_ms = now_ms() - start;
             ui.error.set(String::new());
             ui.exact.set(exact);
@@ -372,13 +373,47 @@ fn finish(result: Result<Run, String>, exact: bool, sim_ms: f64, t0: Option<f64>
             }
         }
     }
+    let latency = t0.map(|t| now_ms() - t);
+    if exact && DIRTY.with(|d| !d.borrow().is_empty()) {
+        // An exact run redraws every plot, but one plot per task, so that no task blocks the
+        // page for long; the run counts as finished (data-runs, `exact`) when the last is drawn.
+        set_timeout(
+            move || drain_stale(sim_ms, draw_ms, latency),
+            Duration::ZERO,
+        );
+        return;
+    }
+    done(sim_ms, draw_ms, exact, latency);
+}
+
+/// Draws one stale plot, then yields to the event loop; when none is left, the run is done.
+fn drain_stale(sim_ms: f64, draw_ms: f64, latency: Option<f64>) {
+    let next = DIRTY.with(|d| d.borrow().iter().next().cloned());
+    match next {
+        Some(name) => {
+            let start = now_ms();
+            draw_plot(&name);
+            // A plot without a canvas must not keep the loop going.
+            DIRTY.with(|d| d.borrow_mut().remove(&name));
+            let draw_ms = draw_ms + (now_ms() - start);
+            set_timeout(
+                move || drain_stale(sim_ms, draw_ms, latency),
+                Duration::ZERO,
+            );
+        }
+        None => done(sim_ms, draw_ms, true, latency),
+    }
+}
+
+/// Shows the timings and counts a finished redraw.
+fn done(sim_ms: f64, draw_ms: f64, exact: bool, latency: Option<f64>) {
+    let Some(ui) = ui() else { return };
     ui.sim_ms.set(sim_ms);
     ui.draw_ms.set(draw_ms);
     let runs = with_engine(|e| {
         e.runs += 1;
         e.runs
     });
-    let latency = t0.map(|t| now_ms() - t);
     publish(runs, sim_ms, draw_ms, exact, latency);
 }
 
