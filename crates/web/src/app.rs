@@ -487,14 +487,77 @@ fn dpr() -> f64 {
         .clamp(1.0, 2.0)
 }
 
+thread_local! {
+    /// Each canvas's CSS size, px, kept by a ResizeObserver: reading `clientWidth` during a
+    /// redraw would force a layout of the page (milliseconds after the DOM changed).
+    static SIZES: RefCell<std::collections::HashMap<String, (f64, f64)>> = RefCell::new(Default::default());
+    static RESIZER: RefCell<Option<Resizer>> = const { RefCell::new(None) };
+}
+
+/// The ResizeObserver of the canvases and its callback (kept alive with it).
+type Resizer = (
+    web_sys::ResizeObserver,
+    wasm_bindgen::closure::Closure<dyn FnMut(js_sys::Array)>,
+);
+
 /// Matches the canvas's pixel size to its CSS box (times the pixel ratio).
-fn fit(c: &web_sys::HtmlCanvasElement, scale: f64) {
-    let w = (f64::from(c.client_width()) * scale).round() as u32;
-    let h = (f64::from(c.client_height()) * scale).round() as u32;
+fn fit(c: &web_sys::HtmlCanvasElement, name: &str, scale: f64) {
+    let (cw, ch) = SIZES
+        .with(|m| m.borrow().get(name).copied())
+        .unwrap_or_else(|| (f64::from(c.client_width()), f64::from(c.client_height())));
+    let w = (cw * scale).round() as u32;
+    let h = (ch * scale).round() as u32;
     if w > 0 && h > 0 && (c.width() != w || c.height() != h) {
         c.set_width(w);
         c.set_height(h);
     }
+}
+
+/// Keeps [`SIZES`] current and redraws a canvas whose size changed.
+fn observe_sizes() {
+    let Some(doc) = web_sys::window().and_then(|w| w.document()) else {
+        return;
+    };
+    let cb = wasm_bindgen::closure::Closure::<dyn FnMut(js_sys::Array)>::new(
+        |entries: js_sys::Array| {
+            let mut changed = Vec::new();
+            for e in entries.iter() {
+                let Ok(e) = e.dyn_into::<web_sys::ResizeObserverEntry>() else {
+                    continue;
+                };
+                let Some(name) = e.target().get_attribute("data-plot") else {
+                    continue;
+                };
+                let r = e.content_rect();
+                let size = (r.width(), r.height());
+                let old = SIZES.with(|m| m.borrow_mut().insert(name.clone(), size));
+                if old.is_some_and(|o| o != size) {
+                    changed.push(name);
+                }
+            }
+            for name in changed {
+                if name == "arm" {
+                    draw_arm();
+                } else {
+                    draw_plot(&name);
+                }
+            }
+        },
+    );
+    let Ok(obs) = web_sys::ResizeObserver::new(cb.as_ref().unchecked_ref()) else {
+        return;
+    };
+    if let Ok(list) = doc.query_selector_all("canvas[data-plot]") {
+        for i in 0..list.length() {
+            if let Some(el) = list
+                .item(i)
+                .and_then(|n| n.dyn_into::<web_sys::Element>().ok())
+            {
+                obs.observe(&el);
+            }
+        }
+    }
+    RESIZER.with(|r| *r.borrow_mut() = Some((obs, cb)));
 }
 
 thread_local! {
@@ -578,7 +641,7 @@ fn draw_plot(name: &str) {
         let Some(run) = e.shown.as_ref() else { return };
         let Some(c) = canvas(name) else { return };
         let start = now_ms();
-        fit(&c, scale);
+        fit(&c, name, scale);
         let columns = (c.width() as usize).max(50);
         let spec = plots::chart(name, run, e.ghost.as_ref(), columns);
         if let Err(err) = plots::draw(c, &spec, scale) {
@@ -629,7 +692,7 @@ fn draw_arm() {
     let t = with_engine(|e| {
         let run = e.shown.as_ref()?;
         let c = canvas("arm")?;
-        fit(&c, scale);
+        fit(&c, "arm", scale);
         if let Err(err) = plots::draw_arm(c, run, e.ghost.as_ref(), index, scale) {
             web_sys::console::warn_1(&format!("arm: {err}").into());
         }
@@ -767,6 +830,7 @@ pub fn start() {
     leptos::mount::mount_to_body(move || view! { <App ui=ui/> });
     update_url(&params);
     observe_plots();
+    observe_sizes();
     start_worker();
     // The first run: a preview at once, the exact run from the worker right after.
     with_engine(|e| {
