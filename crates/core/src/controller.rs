@@ -45,6 +45,8 @@ pub struct ControlInput {
     pub qd: Vector2<f64>,
     /// Measured end-effector position `X`, m.
     pub x: Vector2<f64>,
+    /// Measured end-effector velocity `Xdot = J qd`, m/s.
+    pub xdot: Vector2<f64>,
     /// Jacobian `J` (true lengths), m/rad.
     pub j: Matrix2<f64>,
     /// `Jdot`, m/(rad s).
@@ -96,7 +98,7 @@ impl Controller {
         let j_inv = inverse2(&inp.j)?;
         // (18), (20)
         let e = inp.xt - inp.x;
-        let edot = inp.xt_dot - inp.j * inp.qd;
+        let edot = inp.xt_dot - inp.xdot;
         let xp_dot = e * c.alpha + inp.xt_dot;
         let xp_ddot = edot * c.alpha + inp.xt_ddot;
         // (21), (22), (23)

@@ -135,6 +135,7 @@ impl ClosedLoop {
             trig,
             qd,
             x,
+            xdot,
             j,
             jdot,
             fe,
