@@ -375,44 +375,31 @@ pub fn draw(
     let t_max = if spec.t_max > 0.0 { spec.t_max } else { 1.0 };
     let label_font = ("sans-serif", 13.0 * scale);
     let desc_font = ("sans-serif", 14.0 * scale);
+    // The log and the linear chart differ only in their y coordinate type.
+    macro_rules! chart {
+        ($y:expr, $lo:expr) => {{
+            let mut chart = builder.build_cartesian_2d(0f64..t_max, $y).map_err(err)?;
+            chart
+                .configure_mesh()
+                .x_desc("t (s)")
+                .y_desc(&spec.y_desc)
+                .label_style(label_font)
+                .axis_desc_style(desc_font)
+                .light_line_style(TRANSPARENT)
+                .bold_line_style(RGBColor(225, 228, 234))
+                .x_labels(6)
+                .y_labels(6)
+                .x_label_formatter(&|v| tick(*v))
+                .y_label_formatter(&|v| tick(*v))
+                .draw()
+                .map_err(err)?;
+            draw_lines!(chart, spec, scale, $lo);
+        }};
+    }
     if spec.log_y {
-        let mut chart = builder
-            .build_cartesian_2d(0f64..t_max, (lo..hi).log_scale())
-            .map_err(err)?;
-        chart
-            .configure_mesh()
-            .x_desc("t (s)")
-            .y_desc(&spec.y_desc)
-            .label_style(label_font)
-            .axis_desc_style(desc_font)
-            .light_line_style(TRANSPARENT)
-            .bold_line_style(RGBColor(225, 228, 234))
-            .x_labels(6)
-            .y_labels(6)
-            .x_label_formatter(&|v| tick(*v))
-            .y_label_formatter(&|v| tick(*v))
-            .draw()
-            .map_err(err)?;
-        draw_lines!(chart, spec, scale, lo);
+        chart!((lo..hi).log_scale(), lo);
     } else {
-        let mut chart = builder
-            .build_cartesian_2d(0f64..t_max, lo..hi)
-            .map_err(err)?;
-        chart
-            .configure_mesh()
-            .x_desc("t (s)")
-            .y_desc(&spec.y_desc)
-            .label_style(label_font)
-            .axis_desc_style(desc_font)
-            .light_line_style(TRANSPARENT)
-            .bold_line_style(RGBColor(225, 228, 234))
-            .x_labels(6)
-            .y_labels(6)
-            .x_label_formatter(&|v| tick(*v))
-            .y_label_formatter(&|v| tick(*v))
-            .draw()
-            .map_err(err)?;
-        draw_lines!(chart, spec, scale, f64::NEG_INFINITY);
+        chart!(lo..hi, f64::NEG_INFINITY);
     }
     root.present().map_err(err)?;
     Ok(())
