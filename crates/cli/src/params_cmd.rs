@@ -3,22 +3,13 @@
 use std::process::ExitCode;
 
 use anyhow::{Context, Result};
-use impedance_core::params::{CHOICES, SPECS};
+use impedance_core::params::{path, CHOICES, SPECS};
 use impedance_core::{Params, Scenario};
 use serde_json::{json, Value};
 
-/// The value at a dotted path of the serialised parameters.
-fn lookup<'a>(tree: &'a Value, path: &str) -> Option<&'a Value> {
-    path.split('.').try_fold(tree, |node, key| node.get(key))
-}
-
 /// A default as shown in the table: numbers and pairs in JSON, strings without quotes.
-fn shown(v: Option<&Value>) -> String {
-    match v {
-        Some(Value::String(s)) => s.clone(),
-        Some(v) => v.to_string(),
-        None => "?".into(),
-    }
+fn shown(v: Option<Value>) -> String {
+    v.map_or_else(|| "?".into(), |v| path::value_text(&v))
 }
 
 /// One row of the listing.
@@ -34,7 +25,6 @@ struct Row {
 pub fn params(scenario: &str, as_json: bool) -> Result<ExitCode> {
     let sc = Scenario::from_name(scenario).with_context(|| format!("--scenario {scenario}"))?;
     let p = Params::preset(sc);
-    let tree = serde_json::to_value(&p).context("serialising the preset")?;
     if as_json {
         let numeric: Vec<Value> = SPECS
             .iter()
@@ -43,7 +33,7 @@ pub fn params(scenario: &str, as_json: bool) -> Result<ExitCode> {
                     "path": s.path,
                     "symbol": s.symbol,
                     "unit": s.unit,
-                    "default": lookup(&tree, s.path).cloned().unwrap_or(Value::Null),
+                    "default": path::get(&p, s.path).unwrap_or(Value::Null),
                     "min": s.range.min,
                     "min_exclusive": s.range.min_exclusive,
                     "max": s.range.max,
@@ -57,7 +47,7 @@ pub fn params(scenario: &str, as_json: bool) -> Result<ExitCode> {
                 json!({
                     "path": c.path,
                     "values": c.values,
-                    "default": lookup(&tree, c.path).cloned().unwrap_or(Value::Null),
+                    "default": path::get(&p, c.path).unwrap_or(Value::Null),
                     "description": c.description,
                 })
             })
@@ -78,13 +68,13 @@ pub fn params(scenario: &str, as_json: bool) -> Result<ExitCode> {
         rows.push(Row {
             path: c.path.into(),
             unit: "-".into(),
-            default: shown(lookup(&tree, c.path)),
+            default: shown(path::get(&p, c.path)),
             allowed: c.values.join(" | "),
             meaning: c.description.into(),
         });
     }
     for s in SPECS {
-        let pair = matches!(lookup(&tree, s.path), Some(Value::Array(_)));
+        let pair = s.is_pair();
         let nullable = s.path == "controller.torque_limit";
         let mut allowed = s.range.to_string();
         if pair {
@@ -100,7 +90,7 @@ pub fn params(scenario: &str, as_json: bool) -> Result<ExitCode> {
             } else {
                 s.unit.into()
             },
-            default: shown(lookup(&tree, s.path)),
+            default: shown(path::get(&p, s.path)),
             allowed,
             meaning: format!("{} ({})", s.description, s.symbol),
         });

@@ -112,6 +112,7 @@ impl Controller {
         let force = match c.force_map {
             ForceMap::Transpose => inp.j.transpose() * inp.fe,
             ForceMap::Inverse => j_inv * inp.fe,
+            ForceMap::None => Vector2::zeros(),
         };
         let decay = inp.decay;
         let s_norm = norm(&s_q);

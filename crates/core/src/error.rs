@@ -83,6 +83,34 @@ pub enum ParamError {
         /// The allowed range.
         range: Range,
     },
+    /// A whole number was expected (a step count, a number of ticks, a seed).
+    #[error("`{field}` = {value} is not a whole number: allowed whole numbers in {range}")]
+    NotInteger {
+        /// The dotted name.
+        field: String,
+        /// The value given.
+        value: f64,
+        /// The allowed range.
+        range: Range,
+    },
+    /// The control period `1 / rate_hz` is not a whole number of RK4 steps.
+    #[error("controller.rate_hz = {rate_hz} Hz: its period 1/rate_hz is {steps} steps of sim.dt = {dt} s; it must be a whole number of steps (1 or more): choose a rate of 1/(k dt) Hz for a whole k")]
+    RateNotWholeSteps {
+        /// The control rate, Hz.
+        rate_hz: f64,
+        /// The RK4 step, s.
+        dt: f64,
+        /// `1 / (rate_hz dt)`.
+        steps: f64,
+    },
+    /// Sensor noise or a delay asked of the continuous-time loop.
+    #[error("`{field}` = {value} needs a sampled controller: set controller.rate_hz (noise and delay have no meaning for the continuous-time loop)")]
+    NeedsSampledLoop {
+        /// The dotted name.
+        field: String,
+        /// The value given.
+        value: f64,
+    },
     /// `duration / dt` is too many steps.
     #[error("sim.duration / sim.dt = {steps} steps is more than the cap of {max} steps")]
     TooManySteps {
@@ -106,9 +134,11 @@ impl ParamError {
     pub fn field(&self) -> Option<&str> {
         match self {
             ParamError::UnknownField { path } | ParamError::WrongType { path, .. } => Some(path),
-            ParamError::NotFinite { field, .. } | ParamError::OutOfRange { field, .. } => {
-                Some(field)
-            }
+            ParamError::NotFinite { field, .. }
+            | ParamError::OutOfRange { field, .. }
+            | ParamError::NotInteger { field, .. }
+            | ParamError::NeedsSampledLoop { field, .. } => Some(field),
+            ParamError::RateNotWholeSteps { .. } => Some("controller.rate_hz"),
             ParamError::UnknownScenario { .. } => Some("scenario"),
             ParamError::TooManySteps { .. } | ParamError::TooManySamples { .. } => Some("sim"),
             ParamError::Json { .. } => None,

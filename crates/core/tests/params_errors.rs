@@ -71,8 +71,6 @@ fn wrong_type_names_the_field() {
         ("controller.gamma", r#""abc""#, "controller.gamma"),
         ("controller.gamma", "abc", "controller.gamma"),
         ("controller.gamma", "NaN", "controller.gamma"),
-        ("sim.record_every", "1.5", "sim.record_every"),
-        ("sim.record_every", "-1", "sim.record_every"),
         ("wall.enabled", "3", "wall.enabled"),
         ("controller.kind", "fast", "controller.kind"),
         ("impedance.stiffness", "[1, 2, 3]", "impedance.stiffness"),
@@ -221,14 +219,6 @@ fn every_numeric_spec_rejects_values_outside_its_range() {
         };
         for v in [below, above] {
             let raw = json_number(v);
-            // record_every is a u32: a negative value is a type error, which is fine too.
-            if spec.path == "sim.record_every" && v < 0.0 {
-                assert!(matches!(
-                    build_with(&[(&path, &raw)]),
-                    Err(ParamError::WrongType { .. })
-                ));
-                continue;
-            }
             expect_out_of_range(&[(&path, &raw)], &field);
         }
         // The bounds themselves are accepted (the closed ones), when the run stays within caps.
@@ -410,4 +400,45 @@ fn bad_json_text_gives_line_and_column() {
         Params::from_json(""),
         Err(ParamError::Json { .. })
     ));
+}
+
+#[wasm_bindgen_test(unsupported = test)]
+fn whole_number_fields_name_the_field_value_and_range() {
+    for path in ["sim.record_every", "controller.delay_ticks", "sensor.seed"] {
+        let sets_rate = [("controller.rate_hz", "1000")];
+        let with = |raw: &str| {
+            let mut sets: Vec<(&str, &str)> = sets_rate.to_vec();
+            sets.push((path, raw));
+            build_with(&sets.iter().map(|(a, b)| (*a, *b)).collect::<Vec<_>>())
+        };
+        match with("1.5") {
+            Err(ParamError::NotInteger {
+                field,
+                value,
+                range,
+            }) => {
+                assert_eq!(field, path);
+                assert_eq!(value, 1.5);
+                assert!(range.contains(value), "{range}");
+            }
+            other => panic!("{path} = 1.5: expected NotInteger, got {other:?}"),
+        }
+        match with("-1") {
+            Err(ParamError::OutOfRange { field, value, .. }) => {
+                assert_eq!(field, path);
+                assert_eq!(value, -1.0);
+            }
+            other => panic!("{path} = -1: expected OutOfRange, got {other:?}"),
+        }
+        // A whole number written as a float is that number.
+        let p = with("2.0").unwrap_or_else(|e| panic!("{path} = 2.0: {e}"));
+        assert_eq!(p.number(path), Some(2.0), "{path}");
+    }
+    let e = build_with(&[
+        ("controller.rate_hz", "1000"),
+        ("controller.delay_ticks", "0.5"),
+    ])
+    .unwrap_err();
+    assert!(e.to_string().contains("controller.delay_ticks"), "{e}");
+    assert!(e.to_string().contains("0.5"), "{e}");
 }

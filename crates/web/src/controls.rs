@@ -120,17 +120,7 @@ pub static SLIDERS: &[Slider] = &[
 /// The default torque limit put in when the limit is switched on, N m.
 pub const DEFAULT_TORQUE_LIMIT: f64 = 100.0;
 
-/// Splits `a.b[1]` into `("a.b", Some(1))`.
-pub fn split_index(path: &str) -> (&str, Option<usize>) {
-    if let Some(inner) = path.strip_suffix(']') {
-        if let Some(open) = inner.rfind('[') {
-            if let Ok(i) = inner[open + 1..].parse::<usize>() {
-                return (&inner[..open], Some(i));
-            }
-        }
-    }
-    (path, None)
-}
+pub use impedance_core::params::path::split_index;
 
 impl Slider {
     /// The core's description of the field (symbol, unit, validation range).
@@ -238,28 +228,7 @@ pub fn format_number(v: f64) -> String {
 /// Sets the field at a dotted path (with an optional `[i]`) to a JSON value and returns the
 /// validated parameters, or a message saying what is wrong. The input is never trusted.
 pub fn apply(p: &Params, path: &str, value: Value) -> Result<Params, String> {
-    let mut tree = serde_json::to_value(p).map_err(|e| e.to_string())?;
-    let (base, index) = split_index(path);
-    let mut node = &mut tree;
-    for key in base.split('.') {
-        node = node
-            .as_object_mut()
-            .and_then(|o| o.get_mut(key))
-            .ok_or_else(|| format!("unknown parameter `{path}`"))?;
-    }
-    if let Some(i) = index {
-        node = node
-            .as_array_mut()
-            .and_then(|a| a.get_mut(i))
-            .ok_or_else(|| format!("unknown parameter `{path}`"))?;
-    }
-    if node.is_object() {
-        return Err(format!("`{path}` is a group, not a value"));
-    }
-    *node = value;
-    let params: Params = serde_json::from_value(tree).map_err(|e| format!("`{path}`: {e}"))?;
-    params.validate().map_err(|e| e.to_string())?;
-    Ok(params)
+    impedance_core::params::path::set(p, path, value).map_err(|e| e.to_string())
 }
 
 /// Parses the text of a number box: a finite number, else a message.

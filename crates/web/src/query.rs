@@ -2,8 +2,8 @@
 //! parsed like the CLI's `--set` (JSON, else a string). Reading never fails: a bad field gives a
 //! message and keeps that field's default.
 
+use impedance_core::params::path;
 use impedance_core::{Params, ParamsBuilder};
-use serde_json::Value;
 
 /// Decodes `application/x-www-form-urlencoded` text (`+` is a space, `%XX` a byte). Invalid
 /// escapes are kept as written; invalid UTF-8 is replaced.
@@ -102,51 +102,14 @@ pub fn read(pairs: &[(String, String)]) -> (Params, Vec<String>) {
 }
 
 fn default_text(p: &Params, path: &str) -> Option<String> {
-    let tree = serde_json::to_value(p).ok()?;
-    let (base, index) = crate::controls::split_index(path);
-    let mut node = &tree;
-    for k in base.split('.') {
-        node = node.get(k)?;
-    }
-    if let Some(i) = index {
-        node = node.get(i)?;
-    }
-    Some(format!("the default {}", short(&value_text(node))))
-}
-
-/// A leaf value as written in the query: strings without quotes, everything else as JSON.
-fn value_text(v: &Value) -> String {
-    match v {
-        Value::String(s) => s.clone(),
-        other => other.to_string(),
-    }
-}
-
-fn leaves(prefix: &str, v: &Value, out: &mut Vec<(String, Value)>) {
-    match v {
-        Value::Object(map) => {
-            for (k, child) in map {
-                let p = if prefix.is_empty() {
-                    k.clone()
-                } else {
-                    format!("{prefix}.{k}")
-                };
-                leaves(&p, child, out);
-            }
-        }
-        leaf => out.push((prefix.to_string(), leaf.clone())),
-    }
+    let v = path::get(p, path)?;
+    Some(format!("the default {}", short(&path::value_text(&v))))
 }
 
 /// The query that reproduces `p`: the scenario, then every field that differs from its preset.
 pub fn write(p: &Params) -> String {
-    let preset = Params::preset(p.scenario);
-    let mut now = Vec::new();
-    let mut base = Vec::new();
-    if let (Ok(a), Ok(b)) = (serde_json::to_value(p), serde_json::to_value(&preset)) {
-        leaves("", &a, &mut now);
-        leaves("", &b, &mut base);
-    }
+    let now = path::leaves(p);
+    let base = path::leaves(&Params::preset(p.scenario));
     let mut out = format!("scenario={}", p.scenario.name());
     for ((path, v), (_, d)) in now.iter().zip(base.iter()) {
         if path == "scenario" || v == d {
@@ -155,7 +118,7 @@ pub fn write(p: &Params) -> String {
         out.push('&');
         out.push_str(&percent_encode(path));
         out.push('=');
-        out.push_str(&percent_encode(&value_text(v)));
+        out.push_str(&percent_encode(&path::value_text(v)));
     }
     out
 }

@@ -1,0 +1,117 @@
+//! Validation: every number against its range in [`SPECS`], the run against the caps, and the
+//! checks that involve more than one field (the sampled loop of MODEL.md Section 13).
+
+use super::specs::SPECS;
+use super::types::Params;
+use crate::error::ParamError;
+
+/// The most RK4 steps one run may take (memory and time stay bounded whatever the input).
+pub const MAX_STEPS: u64 = 20_000_000;
+/// The most samples one run may record.
+pub const MAX_SAMPLES: u64 = 200_000;
+/// How far `dt * rate_hz` may be from `1 / k_c` (relative) and still count as a whole number of
+/// steps per control period.
+const WHOLE_STEPS_TOLERANCE: f64 = 1e-9;
+
+impl Params {
+    /// The number of RK4 steps: `round(duration / dt)`.
+    pub fn steps(&self) -> u64 {
+        let n = libm::round(self.sim.duration / self.sim.dt);
+        if n.is_finite() && n >= 1.0 {
+            n as u64
+        } else {
+            1
+        }
+    }
+
+    /// The number of recorded samples: every `record_every` steps, `t = 0` and the last step included.
+    pub fn samples(&self) -> u64 {
+        let n = self.steps();
+        let every = u64::from(self.sim.record_every.max(1));
+        n / every + 1 + u64::from(!n.is_multiple_of(every))
+    }
+
+    /// The steps per control period `k_c = 1 / (rate_hz dt)` of the sampled loop, `None` for the
+    /// continuous loop. Only meaningful for validated parameters.
+    pub fn steps_per_tick(&self) -> Option<u64> {
+        let rate = self.controller.rate_hz?;
+        let k = libm::round(1.0 / (rate * self.sim.dt));
+        Some(if k >= 1.0 { k as u64 } else { 1 })
+    }
+
+    /// Checks every number against [`SPECS`], the run against [`MAX_STEPS`] and [`MAX_SAMPLES`],
+    /// and the sampled loop's options against each other.
+    pub fn validate(&self) -> Result<(), ParamError> {
+        for spec in SPECS {
+            let (values, n) = (spec.get)(self);
+            for (i, &v) in values.iter().take(n).enumerate() {
+                let Some(v) = v else { continue };
+                let field = if n == 2 {
+                    format!("{}[{}]", spec.path, i)
+                } else {
+                    spec.path.to_string()
+                };
+                if !v.is_finite() {
+                    return Err(ParamError::NotFinite { field, value: v });
+                }
+                if !spec.range.contains(v) {
+                    return Err(ParamError::OutOfRange {
+                        field,
+                        value: v,
+                        range: spec.range,
+                    });
+                }
+            }
+        }
+        let steps = libm::round(self.sim.duration / self.sim.dt);
+        if steps.is_nan() || steps > MAX_STEPS as f64 {
+            return Err(ParamError::TooManySteps {
+                steps,
+                max: MAX_STEPS,
+            });
+        }
+        let samples = self.samples();
+        if samples > MAX_SAMPLES {
+            return Err(ParamError::TooManySamples {
+                samples,
+                max: MAX_SAMPLES,
+            });
+        }
+        self.validate_sampling()
+    }
+
+    /// MODEL.md Section 13: the control period is a whole number of steps; noise and delay need
+    /// a sampled loop.
+    fn validate_sampling(&self) -> Result<(), ParamError> {
+        match self.controller.rate_hz {
+            Some(rate_hz) => {
+                let dt = self.sim.dt;
+                let steps = 1.0 / (rate_hz * dt);
+                let whole = libm::round(steps);
+                if whole < 1.0 || libm::fabs(steps - whole) > WHOLE_STEPS_TOLERANCE * steps {
+                    return Err(ParamError::RateNotWholeSteps { rate_hz, dt, steps });
+                }
+                Ok(())
+            }
+            None => {
+                let s = &self.sensor;
+                let needs = [
+                    ("sensor.position_noise", s.position_noise),
+                    ("sensor.velocity_noise", s.velocity_noise),
+                    ("sensor.force_noise", s.force_noise),
+                    (
+                        "controller.delay_ticks",
+                        f64::from(self.controller.delay_ticks),
+                    ),
+                ];
+                match needs.into_iter().find(|&(_, v)| v != 0.0) {
+                    Some((field, value)) => Err(ParamError::NeedsSampledLoop {
+                        field: field.to_string(),
+                        value,
+                    }),
+                    None => Ok(()),
+                }
+            }
+        }
+    }
+}
