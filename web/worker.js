@@ -1,5 +1,5 @@
 // The exact run, off the main thread: the page posts { id, params } (a parameter JSON), the worker
-// answers { id, data } (Float64Array, 21 numbers per sample) or { id, error } (the error's text).
+// answers { id, data } (Float64Array, 31 numbers per sample: Column::ALL) or { id, error } (the error's text).
 import init, { simulate_flat } from '../pkg/impedance_web.js';
 
 const ready = init();

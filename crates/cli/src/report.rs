@@ -4,6 +4,7 @@
 use std::fmt::Write as _;
 
 use impedance_core::paper::{self, Reported};
+use impedance_core::record::Column;
 use impedance_core::{Metrics, Run, Scenario};
 
 /// One reproduced simulation: its run, its metrics, and the force-tracking variant
@@ -102,9 +103,9 @@ pub fn table(all: &[Reproduced]) -> String {
 }
 
 /// `(value, t)` of `max |column|`.
-fn peak(run: &Run, column: &str) -> (f64, f64) {
-    let t = run.column("t").unwrap_or_default();
-    let v = run.column(column).unwrap_or_default();
+fn peak(run: &Run, column: Column) -> (f64, f64) {
+    let t = run.column(Column::T);
+    let v = run.column(column);
     v.iter().zip(&t).fold((0.0, 0.0), |(bv, bt), (&x, &tt)| {
         if x.abs() > bv {
             (x.abs(), tt)
@@ -174,11 +175,11 @@ fn explanations(r: &Reproduced) -> Vec<String> {
         p.controller.alpha,
         p.controller.gamma
     ));
-    let (tp1, tt1) = peak(&r.run, "tau1");
-    let (tp2, tt2) = peak(&r.run, "tau2");
-    let after = |col: &str| {
-        let t = r.run.column("t").unwrap_or_default();
-        let v = r.run.column(col).unwrap_or_default();
+    let (tp1, tt1) = peak(&r.run, Column::Tau1);
+    let (tp2, tt2) = peak(&r.run, Column::Tau2);
+    let after = |col: Column| {
+        let t = r.run.column(Column::T);
+        let v = r.run.column(col);
         t.iter()
             .zip(&v)
             .filter(|(t, _)| **t >= 0.1)
@@ -197,8 +198,8 @@ fn explanations(r: &Reproduced) -> Vec<String> {
          Try `--set controller.torque_limit=50` to see a saturated actuator.",
         when(tt1),
         when(tt2),
-        after("tau1"),
-        after("tau2"),
+        after(Column::Tau1),
+        after(Column::Tau2),
         m.torque_rms_nm[0],
         m.torque_rms_nm[1]
     ));
@@ -225,7 +226,7 @@ fn explanations(r: &Reproduced) -> Vec<String> {
     }
     match (rep.eta_final, p.controller.kind) {
         (Some(pe), _) => {
-            let (ep, et) = peak(&r.run, "eta");
+            let (ep, et) = peak(&r.run, Column::Eta);
             out.push(format!(
                 "**eta** (paper about {pe}, ours {:.3} at the end): eta^ = phi1^ + phi2^ |qd| with phi^(0) = ({}, {}) (the paper does not state phi^(0)); \
                  it peaks at {ep:.3} (t = {:.0} ms) while the arm moves fast to remove the initial error, then follows |qd| and creeps up as |S_q| keeps being integrated. \

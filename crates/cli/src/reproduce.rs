@@ -6,6 +6,7 @@ use std::path::Path;
 use std::process::ExitCode;
 
 use anyhow::{bail, Context, Result};
+use impedance_core::record::Column;
 use impedance_core::{paper, simulate, Metrics, Params, Run, Scenario};
 use plotters::prelude::{RGBColor, SeriesLabelPosition, BLACK};
 
@@ -55,9 +56,9 @@ fn reproduce_one(s: Scenario) -> Result<Reproduced> {
 }
 
 /// `(t, column)` points of a run, the column scaled.
-fn pts(run: &Run, col: &str, scale: f64) -> Vec<(f64, f64)> {
-    let t = run.column("t").unwrap_or_default();
-    let v = run.column(col).unwrap_or_default();
+fn pts(run: &Run, col: Column, scale: f64) -> Vec<(f64, f64)> {
+    let t = run.column(Column::T);
+    let v = run.column(col);
     t.into_iter().zip(v).map(|(t, v)| (t, v * scale)).collect()
 }
 
@@ -104,8 +105,8 @@ fn plots(dir: &Path, r: &Reproduced, pb: &indicatif::ProgressBar) -> Result<Vec<
 
     // Tracking errors.
     pb.set_message(format!("{stem}: tracking errors"));
-    let e1 = pts(run, "e1", 1e3);
-    let e2 = pts(run, "e2", 1e3);
+    let e1 = pts(run, Column::E1, 1e3);
+    let e2 = pts(run, Column::E2, 1e3);
     let zoom_from = 0.5;
     let mut full = Panel::over_time("Tracking errors e = X~d - X", "error (mm)");
     full.series = vec![
@@ -144,27 +145,22 @@ fn plots(dir: &Path, r: &Reproduced, pb: &indicatif::ProgressBar) -> Result<Vec<
     // Tracking of Xd1 and Xd2.
     pb.set_message(format!("{stem}: tracking"));
     let mut panels = Vec::new();
-    for (axis, name) in [(1, "x"), (2, "y")] {
+    for (axis, name, [x, xt, xd]) in [
+        (1, "x", [Column::X1, Column::Xt1, Column::Xd1]),
+        (2, "y", [Column::X2, Column::Xt2, Column::Xd2]),
+    ] {
         let mut panel = Panel::over_time(
             format!("Axis {axis} ({name}): desired Xd{axis}, modified X~d{axis} (15) and measured X{axis}"),
             format!("X{axis} (m)"),
         );
         panel.series = vec![
-            Series::solid(
-                format!("X{axis} measured"),
-                BLUE,
-                pts(run, &format!("x{axis}"), 1.0),
-            ),
+            Series::solid(format!("X{axis} measured"), BLUE, pts(run, x, 1.0)),
             Series::solid(
                 format!("X~d{axis} modified (15)"),
                 ORANGE,
-                pts(run, &format!("xt{axis}"), 1.0),
+                pts(run, xt, 1.0),
             ),
-            Series::dashed(
-                format!("Xd{axis} desired"),
-                BLACK,
-                pts(run, &format!("xd{axis}"), 1.0),
-            ),
+            Series::dashed(format!("Xd{axis} desired"), BLACK, pts(run, xd, 1.0)),
         ];
         if axis == 1 && p.wall.enabled {
             panel.series.push(Series::dashed(
@@ -198,7 +194,7 @@ fn plots(dir: &Path, r: &Reproduced, pb: &indicatif::ProgressBar) -> Result<Vec<
     // Contact force.
     if p.wall.enabled {
         pb.set_message(format!("{stem}: force"));
-        let fe = pts(run, "fe1", 1.0);
+        let fe = pts(run, Column::Fe1, 1.0);
         let mut series = vec![Series::solid("Fe1 simulated (F_ref = 0)", BLUE, fe.clone())];
         if let Some(fd) = paper::reported(r.scenario).desired_force_n {
             series.push(Series::dashed(
@@ -221,7 +217,7 @@ fn plots(dir: &Path, r: &Reproduced, pb: &indicatif::ProgressBar) -> Result<Vec<
                     ft.params.impedance.force_reference
                 ),
                 GREEN,
-                pts(ft, "fe1", 1.0),
+                pts(ft, Column::Fe1, 1.0),
             ));
             if let Some(a) = fm.force_steady_analytic_n {
                 series.push(Series::dashed(
@@ -269,7 +265,7 @@ fn plots(dir: &Path, r: &Reproduced, pb: &indicatif::ProgressBar) -> Result<Vec<
         panel.series = vec![Series::solid(
             "eta^ estimated",
             PURPLE,
-            pts(run, "eta", 1.0),
+            pts(run, Column::Eta, 1.0),
         )];
         if let Some(pe) = paper::reported(r.scenario).eta_final {
             panel.series.push(Series::dashed(
@@ -284,7 +280,7 @@ fn plots(dir: &Path, r: &Reproduced, pb: &indicatif::ProgressBar) -> Result<Vec<
         zoom.series = vec![Series::solid(
             "eta^ estimated",
             PURPLE,
-            pts(run, "eta", 1.0),
+            pts(run, Column::Eta, 1.0),
         )];
         zoom.legend = SeriesLabelPosition::LowerRight;
         let file = format!("{stem}-eta.png");
@@ -306,8 +302,8 @@ fn plots(dir: &Path, r: &Reproduced, pb: &indicatif::ProgressBar) -> Result<Vec<
 
     // Joint torques (not in the paper).
     pb.set_message(format!("{stem}: torques"));
-    let t1 = pts(run, "tau1", 1.0);
-    let t2 = pts(run, "tau2", 1.0);
+    let t1 = pts(run, Column::Tau1, 1.0);
+    let t2 = pts(run, Column::Tau2, 1.0);
     let mut full = Panel::over_time(
         "Joint torques, symmetric log scale (linear within +-1 N m)",
         "torque (N m)",

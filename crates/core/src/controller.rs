@@ -23,6 +23,7 @@ use nalgebra::{Matrix2, Vector2};
 use crate::dynamics::Body;
 use crate::kinematics::{inverse2, norm, Trig};
 use crate::params::{ControllerKind, ControllerParams, ForceMap};
+use crate::record::Terms;
 use crate::regressor::{inertia_from_params, param_vector, regressor, ParamVector};
 
 /// The controller, with its estimated parameter vector `p^` computed once.
@@ -76,6 +77,8 @@ pub struct ControlOutput {
     pub eta: f64,
     /// `phi^_dot` (zero for the robust controller).
     pub phi_dot: Vector2<f64>,
+    /// The five terms of (47), before any saturation (MODEL.md Section 15).
+    pub terms: Terms,
 }
 
 impl Controller {
@@ -108,7 +111,11 @@ impl Controller {
         // Property 3 with the estimates: M^ qp_ddot + C^ qp_dot + G^ = W p^
         let w = regressor(c.regressor, &inp.trig, &inp.qd, &qp_dot, &qp_ddot);
         let m_hat = inertia_from_params(&self.p_hat, &inp.trig);
-        let model = w * self.p_hat;
+        let model = if c.model_feedforward {
+            w * self.p_hat
+        } else {
+            Vector2::zeros()
+        };
         let force = match c.force_map {
             ForceMap::Transpose => inp.j.transpose() * inp.fe,
             ForceMap::Inverse => j_inv * inp.fe,
@@ -142,7 +149,16 @@ impl Controller {
         } else {
             Vector2::zeros()
         };
-        let mut tau = model + force + (m_hat * s_q) * c.gamma + u + u_r;
+        let gamma_term = (m_hat * s_q) * c.gamma;
+        // The order of the sum is part of the bits: the same as `Terms::sum`.
+        let mut tau = model + force + gamma_term + u + u_r;
+        let terms = Terms {
+            model: model.into(),
+            force: force.into(),
+            gamma: gamma_term.into(),
+            u: u.into(),
+            u_r: u_r.into(),
+        };
         if let Some(limit) = c.torque_limit {
             for i in 0..2 {
                 tau[i] = tau[i].clamp(-limit, limit);
@@ -155,6 +171,7 @@ impl Controller {
             v,
             eta,
             phi_dot,
+            terms,
         })
     }
 }

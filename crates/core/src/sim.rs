@@ -15,7 +15,7 @@ use crate::error::SimError;
 use crate::impedance::filter_acceleration;
 use crate::kinematics::{inverse2, is_singular, Links, Trig};
 use crate::params::Params;
-use crate::record::{Run, Sample};
+use crate::record::{Run, Sample, Terms};
 use crate::trajectory::desired;
 
 /// Length of the ODE state.
@@ -47,6 +47,8 @@ pub struct Outputs {
     pub v: f64,
     /// `eta` or `eta^`, N m.
     pub eta: f64,
+    /// The terms of (47).
+    pub terms: Terms,
 }
 
 /// The closed loop: plant, wall, impedance filter, trajectory and controller, set up once.
@@ -180,6 +182,7 @@ impl ClosedLoop {
                 s_q: out.s_q,
                 v: out.v,
                 eta: out.eta,
+                terms: out.terms,
             },
         ))
     }
@@ -275,6 +278,7 @@ fn sample(t: f64, s: &State, o: &Outputs) -> Sample {
         s: o.s_q.into(),
         v: o.v,
         eta: o.eta,
+        terms: o.terms,
     }
 }
 

@@ -1,7 +1,7 @@
-//! A run as one flat array of numbers (21 per sample, CSV column order), to pass between the
+//! A run as one flat array of numbers (31 per sample, the terms of (47) included, CSV column order), to pass between the
 //! page and its Web Worker without loss: every `f64` crosses bit for bit.
 
-use impedance_core::record::COLUMNS;
+use impedance_core::record::COLUMNS_WITH_TERMS as COLUMNS;
 use impedance_core::{Params, Run, Sample};
 
 /// The samples of a run, row after row in CSV column order.
@@ -17,20 +17,7 @@ pub fn flatten(run: &Run) -> Vec<f64> {
 pub fn unflatten(params: Params, data: &[f64]) -> Run {
     let samples = data
         .chunks_exact(COLUMNS)
-        .map(|r| Sample {
-            t: r[0],
-            q: [r[1], r[2]],
-            qd: [r[3], r[4]],
-            x: [r[5], r[6]],
-            xd: [r[7], r[8]],
-            xt: [r[9], r[10]],
-            e: [r[11], r[12]],
-            fe: [r[13], r[14]],
-            tau: [r[15], r[16]],
-            s: [r[17], r[18]],
-            v: r[19],
-            eta: r[20],
-        })
+        .filter_map(Sample::from_row)
         .collect();
     Run { params, samples }
 }

@@ -38,7 +38,7 @@ pub fn simulate_csv(params_json: &str) -> Result<String, JsValue> {
         .map_err(|e| JsValue::from_str(&e.to_string()))
 }
 
-/// Runs a simulation from a JSON parameter file and returns its samples as one flat array (21
+/// Runs a simulation from a JSON parameter file and returns its samples as one flat array (31
 /// numbers per sample, CSV column order): what the page's Web Worker calls.
 ///
 /// # Errors
