@@ -25,14 +25,20 @@
 //! | (1), (58): plant, friction, disturbance | [`dynamics`] |
 //! | (59), Property 3, Table 3 | [`regressor`] |
 //! | (12)-(15): impedance filter, steady-state force | [`impedance`] |
-//! | the wall (Section 5 of MODEL.md) | [`environment`] |
+//! | the wall, the push, an external force (Sections 5 and 14 of MODEL.md) | [`environment`] |
 //! | the desired trajectory, Table 4/5 | [`trajectory`] |
 //! | (18)-(28), (34), (39), (47); adaptive (48)-(57) | [`controller`] |
-//! | closed loop, RK4, recording | [`sim`] |
-//! | metrics of a run | [`metrics`] |
+//! | closed loop, RK4, the continuous and the sampled loop (Section 13) | [`sim`] |
+//! | the loop as a running object: chunks of steps, an external force, new gains mid-run | [`stepper`] |
+//! | SplitMix64 and Box-Muller draws (Sections 13 and 17) | [`noise`] |
+//! | a linear model of the sampled loop: why a rate or a delay breaks the gains (our own) | [`sampling`] |
+//! | recorded samples, columns, CSV; the terms of (47) (Section 15) | [`record`] |
+//! | metrics of a run (Section 12), `param_error_norm` (Section 15) | [`metrics`] |
+//! | the impedance the controller achieves (Section 16) | [`apparent`] |
 //! | parameters, presets, validation | [`params`] |
 //! | the paper's reported figures (Section 9) | [`paper`] |
 
+pub mod apparent;
 pub mod controller;
 pub mod dynamics;
 pub mod environment;
@@ -40,11 +46,14 @@ pub mod error;
 pub mod impedance;
 pub mod kinematics;
 pub mod metrics;
+pub mod noise;
 pub mod paper;
 pub mod params;
 pub mod record;
 pub mod regressor;
+pub mod sampling;
 pub mod sim;
+pub mod stepper;
 pub mod trajectory;
 
 pub use error::{ParamError, SimError};
@@ -52,3 +61,4 @@ pub use metrics::Metrics;
 pub use params::{Params, ParamsBuilder, Scenario};
 pub use record::{Run, Sample, CSV_HEADER};
 pub use sim::{simulate, simulate_with_progress};
+pub use stepper::Stepper;

@@ -1,12 +1,22 @@
-//! The metrics of a run (MODEL.md Section 12), computed from the recorded samples.
+//! The metrics of a run (MODEL.md Sections 12, 15 and 16), computed from the recorded samples.
 
 use serde::{Deserialize, Serialize};
 
+use crate::apparent::{apparent_impedance, Apparent};
+use crate::dynamics::Body;
 use crate::impedance::steady_state_force;
+use crate::params::Params;
 use crate::record::Run;
+use crate::regressor::param_vector;
 
 /// The tolerance of the settling time, m (1 mm).
 pub const SETTLE_TOLERANCE: f64 = 1e-3;
+
+/// `|p(plant) - p(estimate)|` over the five entries of (59).
+pub fn param_error_norm(p: &Params) -> f64 {
+    let d = param_vector(&Body::from(&p.plant)) - param_vector(&Body::from(&p.estimate));
+    crate::kinematics::norm(&d)
+}
 
 /// Summary figures of one run. Serialised with MODEL.md's names (the CLI's `--metrics` JSON).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -29,6 +39,13 @@ pub struct Metrics {
     pub torque_rms_nm: [f64; 2],
     /// `eta` (or `eta^`) at the last sample, N m.
     pub eta_final: f64,
+    /// `|p(plant) - p(estimate)|`, the Euclidean norm over the five entries of (59): the model
+    /// error that the robust term `u` (39) is designed to bound by `rho` ((38), MODEL.md
+    /// Section 15).
+    pub param_error_norm: f64,
+    /// The impedance achieved per axis (MODEL.md Section 16), `None` where the run does not
+    /// determine it.
+    pub apparent_impedance: [Option<Apparent>; 2],
 }
 
 impl Metrics {
@@ -93,6 +110,8 @@ impl Metrics {
                 libm::sqrt(torque_sq[1] / count),
             ],
             eta_final: s.last().map_or(0.0, |l| l.eta),
+            param_error_norm: param_error_norm(p),
+            apparent_impedance: apparent_impedance(run),
         }
     }
 

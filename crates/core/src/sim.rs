@@ -1,21 +1,26 @@
-//! The closed loop as one ODE, integrated by classic fixed-step RK4 (MODEL.md Section 8).
+//! The closed loop as one ODE, integrated by classic fixed-step RK4 (MODEL.md Section 8), and
+//! [`simulate`], which runs it from start to end.
 //!
-//! State `[q1, q2, qd1, qd2, y1, y2, ydot1, ydot2, phi1, phi2]`. The controller and the contact
-//! force are evaluated at every RK4 stage (continuous-time control, as analysed in the paper).
-//! Step `k` is at `t = k dt`; a sample is recorded every `record_every` steps, `t = 0` and the last
-//! step included. No allocation happens inside the step loop but the samples' own vector, which
-//! is reserved up front.
+//! State `[q1, q2, qd1, qd2, y1, y2, ydot1, ydot2, phi1, phi2]`. In the continuous-time loop
+//! (the paper's, the default) the controller and the contact force are evaluated at every RK4
+//! stage ([`ClosedLoop::eval_at`]). In the sampled loop of MODEL.md Section 13 the controller
+//! runs at the ticks only ([`ClosedLoop::control_at_tick`]) and its torque, `phi^_dot` and
+//! measured force are held in between ([`ClosedLoop::eval_held`]). Step `k` is at `t = k dt`; a
+//! sample is recorded every `record_every` steps, `t = 0` and the last step included. The
+//! stepping itself lives in [`crate::stepper`]; no allocation happens inside the step loop but the
+//! samples' own vector, which is reserved up front.
 
-use nalgebra::Vector2;
+use nalgebra::{Matrix2, Vector2};
 
-use crate::controller::{ControlInput, Controller};
+use crate::controller::{ControlInput, ControlOutput, Controller};
 use crate::dynamics::{friction_and_disturbance, Body};
-use crate::environment::contact_force;
+use crate::environment::{contact_force, push_force, External, ExternalForce, NoForce};
 use crate::error::SimError;
 use crate::impedance::filter_acceleration;
 use crate::kinematics::{inverse2, is_singular, Links, Trig};
 use crate::params::Params;
 use crate::record::{Run, Sample, Terms};
+use crate::stepper::Stepper;
 use crate::trajectory::desired;
 
 /// Length of the ODE state.
@@ -31,13 +36,13 @@ pub const DIVERGED_OFFSET: f64 = 1e3;
 /// Everything one evaluation of the closed loop yields besides the derivative: what is recorded.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Outputs {
-    /// Measured end-effector position `X`, m.
+    /// End-effector position `X` (true), m.
     pub x: Vector2<f64>,
     /// Desired `Xd`, m.
     pub xd: Vector2<f64>,
     /// Modified desired `Xt` (15), m.
     pub xt: Vector2<f64>,
-    /// Contact force `Fe`, N.
+    /// Environment force `Fe` (true: wall, push and external), N.
     pub fe: Vector2<f64>,
     /// Applied torque, N m.
     pub tau: Vector2<f64>,
@@ -49,6 +54,34 @@ pub struct Outputs {
     pub eta: f64,
     /// The terms of (47).
     pub terms: Terms,
+}
+
+/// What the sensors would read of a state if they were perfect: the kinematics of the true pose
+/// and the true environment force.
+#[derive(Clone, Copy, Debug)]
+pub struct Sensed {
+    /// Trigonometry of `q`.
+    pub trig: Trig,
+    /// `X`, m.
+    pub x: Vector2<f64>,
+    /// `J`, m/rad.
+    pub j: Matrix2<f64>,
+    /// `Xdot = J qd`, m/s.
+    pub xdot: Vector2<f64>,
+    /// `Fe`: wall, push and external, N.
+    pub fe: Vector2<f64>,
+    /// `det J`, m^2.
+    pub det: f64,
+}
+
+/// What the controller holds between two ticks of the sampled loop (MODEL.md Section 13):
+/// the torque, `phi^_dot` and the measured force, with the rest of its output for recording.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Held {
+    /// The controller's output at the last tick (`tau` after any clamp).
+    pub out: ControlOutput,
+    /// The measured force `Fe_m` that drives the impedance filter (14) until the next tick, N.
+    pub fe_m: Vector2<f64>,
 }
 
 /// The closed loop: plant, wall, impedance filter, trajectory and controller, set up once.
@@ -75,6 +108,11 @@ impl ClosedLoop {
         }
     }
 
+    /// The parameters the loop was set up with.
+    pub fn params(&self) -> &Params {
+        &self.params
+    }
+
     /// The initial state: inverse kinematics of `trajectory.start`, at rest, `y = 0`,
     /// `phi^ = phi0`. Errors for an unreachable or singular start.
     pub fn initial_state(&self) -> Result<State, SimError> {
@@ -94,30 +132,34 @@ impl ClosedLoop {
         Ok([q[0], q[1], 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, phi[0], phi[1]])
     }
 
-    /// What depends on time alone: the desired trajectory and `exp(-beta t)`. RK4 needs three
-    /// distinct times per step, so this is computed three times, not four.
+    /// What depends on time alone: the desired trajectory, `exp(-beta t)` and the push. RK4
+    /// needs three distinct times per step, so this is computed three times, not four.
     pub fn time_terms(&self, t: f64) -> TimeTerms {
         TimeTerms {
             t,
             desired: desired(&self.params.trajectory, t),
             decay: self.controller.decay(t),
+            push: push_force(&self.params.push, t),
         }
     }
 
-    /// One evaluation of the closed loop at time `t` (s): the state's derivative and the outputs.
+    /// One evaluation of the continuous-time closed loop at time `t` (s), without an external
+    /// force: the state's derivative and the outputs.
     pub fn eval(&self, t: f64, s: &State) -> Result<(State, Outputs), SimError> {
-        self.eval_at(&self.time_terms(t), s)
+        self.eval_at(&self.time_terms(t), s, &NoForce)
             .map_err(|e| e.into_sim_error(t, s))
     }
 
-    /// [`ClosedLoop::eval`] with the time terms computed beforehand.
+    /// The kinematics and the environment force of the true state `s`: what perfect sensors read.
     #[inline(always)]
-    pub fn eval_at(&self, tt: &TimeTerms, s: &State) -> Result<(State, Outputs), EvalError> {
+    pub fn sense<E: ExternalForce>(
+        &self,
+        tt: &TimeTerms,
+        s: &State,
+        ext: &E,
+    ) -> Result<Sensed, EvalError> {
         let q = Vector2::new(s[0], s[1]);
         let qd = Vector2::new(s[2], s[3]);
-        let y = Vector2::new(s[4], s[5]);
-        let ydot = Vector2::new(s[6], s[7]);
-        let phi = Vector2::new(s[8], s[9]);
         let trig = Trig::new(&q);
         let det = self.links.det_jacobian(&trig);
         if is_singular(det) {
@@ -125,23 +167,51 @@ impl ClosedLoop {
         }
         let x = self.links.forward(&trig);
         let j = self.links.jacobian(&trig);
-        let jdot = self.links.jacobian_dot(&trig, &qd);
         let xdot = j * qd;
-        let fe = contact_force(&self.params.wall, &x, &xdot);
+        let mut fe = contact_force(&self.params.wall, &x, &xdot);
+        if let Some(p) = tt.push {
+            fe += p;
+        }
+        if let Some(f) = ext.force(&x, &xdot) {
+            fe += f;
+        }
+        Ok(Sensed {
+            trig,
+            x,
+            j,
+            xdot,
+            fe,
+            det,
+        })
+    }
+
+    /// The controller (47) / (57) from a measurement (`q`, `qd` through `trig`, `x`, `j`,
+    /// `xdot`; the force `fe`) and the controller's own exact state: the filter `y`, `ydot`,
+    /// the time terms and `phi^`. Returns the output and the filter's `yddot` (14).
+    #[inline(always)]
+    #[allow(clippy::too_many_arguments)]
+    fn control(
+        &self,
+        tt: &TimeTerms,
+        m: &Sensed,
+        qd: Vector2<f64>,
+        y: Vector2<f64>,
+        ydot: Vector2<f64>,
+        phi: Vector2<f64>,
+    ) -> Result<(ControlOutput, Vector2<f64>), EvalError> {
         // (14), (15)
-        let yddot = filter_acceleration(&self.params.impedance, &y, &ydot, &fe);
+        let yddot = filter_acceleration(&self.params.impedance, &y, &ydot, &m.fe);
         let d = &tt.desired;
-        let xt = d.x - y;
         let input = ControlInput {
             decay: tt.decay,
-            trig,
+            trig: m.trig,
             qd,
-            x,
-            xdot,
-            j,
-            jdot,
-            fe,
-            xt,
+            x: m.x,
+            xdot: m.xdot,
+            j: m.j,
+            jdot: self.links.jacobian_dot(&m.trig, &qd),
+            fe: m.fe,
+            xt: d.x - y,
             xt_dot: d.v - ydot,
             xt_ddot: d.a - yddot,
             phi,
@@ -149,42 +219,132 @@ impl ClosedLoop {
         let out = self
             .controller
             .compute(&input)
-            .ok_or(EvalError::Singular { det })?;
-        // (1): M qdd = tau - C qd - G - Fd qd - Fs(qd) - Td - J^T Fe
-        let m = self.plant.inertia(&trig);
-        let rhs = out.tau
-            - self.plant.coriolis(&trig, &qd) * qd
-            - self.plant.gravity(&trig)
-            - friction_and_disturbance(&self.params.plant, &qd)
-            - j.transpose() * fe;
+            .ok_or(EvalError::Singular { det: m.det })?;
+        Ok((out, yddot))
+    }
+
+    /// (1): `qdd = M^-1 (tau - C qd - G - Fd qd - Fs(qd) - Td - J^T Fe)` with the true `Fe`.
+    #[inline(always)]
+    fn plant_acceleration(
+        &self,
+        sensed: &Sensed,
+        qd: &Vector2<f64>,
+        tau: &Vector2<f64>,
+    ) -> Result<Vector2<f64>, EvalError> {
+        let trig = &sensed.trig;
+        let m = self.plant.inertia(trig);
+        let rhs = tau
+            - self.plant.coriolis(trig, qd) * qd
+            - self.plant.gravity(trig)
+            - friction_and_disturbance(&self.params.plant, qd)
+            - sensed.j.transpose() * sensed.fe;
         let m_inv = inverse2(&m).ok_or(EvalError::InertiaSingular)?;
-        let qdd = m_inv * rhs;
-        let deriv = [
-            qd[0],
-            qd[1],
-            qdd[0],
-            qdd[1],
-            ydot[0],
-            ydot[1],
-            yddot[0],
-            yddot[1],
-            out.phi_dot[0],
-            out.phi_dot[1],
-        ];
+        Ok(m_inv * rhs)
+    }
+
+    /// One evaluation of the continuous-time loop (the controller at this stage, from perfect
+    /// measurements) with the time terms computed beforehand.
+    #[inline(always)]
+    pub fn eval_at<E: ExternalForce>(
+        &self,
+        tt: &TimeTerms,
+        s: &State,
+        ext: &E,
+    ) -> Result<(State, Outputs), EvalError> {
+        let qd = Vector2::new(s[2], s[3]);
+        let y = Vector2::new(s[4], s[5]);
+        let ydot = Vector2::new(s[6], s[7]);
+        let phi = Vector2::new(s[8], s[9]);
+        let sensed = self.sense(tt, s, ext)?;
+        let (out, yddot) = self.control(tt, &sensed, qd, y, ydot, phi)?;
+        let qdd = self.plant_acceleration(&sensed, &qd, &out.tau)?;
         Ok((
-            deriv,
-            Outputs {
-                x,
-                xd: d.x,
-                xt,
-                fe,
-                tau: out.tau,
-                s_q: out.s_q,
-                v: out.v,
-                eta: out.eta,
-                terms: out.terms,
-            },
+            derivative(&qd, &qdd, &ydot, &yddot, &out.phi_dot),
+            outputs(tt, &sensed, &y, &out),
         ))
+    }
+
+    /// The controller of the sampled loop at a tick: from a (noisy, possibly delayed)
+    /// measurement `q_m`, `qd_m`, `fe_m` and the exact filter state, time and `phi^` of `s`.
+    pub fn control_at_tick(
+        &self,
+        tt: &TimeTerms,
+        s: &State,
+        q_m: [f64; 2],
+        qd_m: [f64; 2],
+        fe_m: [f64; 2],
+    ) -> Result<Held, EvalError> {
+        let qd = Vector2::new(qd_m[0], qd_m[1]);
+        let trig = Trig::new(&Vector2::new(q_m[0], q_m[1]));
+        let det = self.links.det_jacobian(&trig);
+        if is_singular(det) {
+            return Err(EvalError::Singular { det });
+        }
+        let j = self.links.jacobian(&trig);
+        let m = Sensed {
+            trig,
+            x: self.links.forward(&trig),
+            j,
+            xdot: j * qd,
+            fe: Vector2::new(fe_m[0], fe_m[1]),
+            det,
+        };
+        let y = Vector2::new(s[4], s[5]);
+        let ydot = Vector2::new(s[6], s[7]);
+        let phi = Vector2::new(s[8], s[9]);
+        let (out, _) = self.control(tt, &m, qd, y, ydot, phi)?;
+        Ok(Held { out, fe_m: m.fe })
+    }
+
+    /// One evaluation of the sampled loop between ticks: the plant under the held torque and the
+    /// true `Fe` of this stage, the filter (14) driven by the held `Fe_m`, `phi^` by the held
+    /// `phi^_dot` (MODEL.md Section 13).
+    #[inline(always)]
+    pub fn eval_held<E: ExternalForce>(
+        &self,
+        tt: &TimeTerms,
+        s: &State,
+        ext: &E,
+        held: &Held,
+    ) -> Result<(State, Outputs), EvalError> {
+        let qd = Vector2::new(s[2], s[3]);
+        let y = Vector2::new(s[4], s[5]);
+        let ydot = Vector2::new(s[6], s[7]);
+        let sensed = self.sense(tt, s, ext)?;
+        let yddot = filter_acceleration(&self.params.impedance, &y, &ydot, &held.fe_m);
+        let qdd = self.plant_acceleration(&sensed, &qd, &held.out.tau)?;
+        Ok((
+            derivative(&qd, &qdd, &ydot, &yddot, &held.out.phi_dot),
+            outputs(tt, &sensed, &y, &held.out),
+        ))
+    }
+}
+
+#[inline(always)]
+fn derivative(
+    qd: &Vector2<f64>,
+    qdd: &Vector2<f64>,
+    ydot: &Vector2<f64>,
+    yddot: &Vector2<f64>,
+    phi_dot: &Vector2<f64>,
+) -> State {
+    [
+        qd[0], qd[1], qdd[0], qdd[1], ydot[0], ydot[1], yddot[0], yddot[1], phi_dot[0], phi_dot[1],
+    ]
+}
+
+#[inline(always)]
+fn outputs(tt: &TimeTerms, sensed: &Sensed, y: &Vector2<f64>, out: &ControlOutput) -> Outputs {
+    Outputs {
+        x: sensed.x,
+        xd: tt.desired.x,
+        xt: tt.desired.x - y,
+        fe: sensed.fe,
+        tau: out.tau,
+        s_q: out.s_q,
+        v: out.v,
+        eta: out.eta,
+        terms: out.terms,
     }
 }
 
@@ -197,6 +357,8 @@ pub struct TimeTerms {
     pub desired: crate::trajectory::Desired,
     /// `exp(-beta t)`.
     pub decay: f64,
+    /// The push of MODEL.md Section 14 at `t`, if one acts, N.
+    pub push: Option<Vector2<f64>>,
 }
 
 /// Why one evaluation failed (small and `Copy`, so the hot path returns it cheaply).
@@ -229,7 +391,9 @@ impl EvalError {
     }
 }
 
-fn axpy(s: &State, h: f64, k: &State) -> State {
+/// `s + h k`.
+#[inline(always)]
+pub(crate) fn axpy(s: &State, h: f64, k: &State) -> State {
     let mut out = [0.0; STATE_LEN];
     for i in 0..STATE_LEN {
         out[i] = s[i] + h * k[i];
@@ -237,7 +401,10 @@ fn axpy(s: &State, h: f64, k: &State) -> State {
     out
 }
 
-fn check(t: f64, s: &State) -> Result<(), SimError> {
+/// The divergence check after each step: a state that is not finite, a joint speed above
+/// [`DIVERGED_SPEED`] or a filter offset above [`DIVERGED_OFFSET`] ends the run, saying what and
+/// when.
+pub(crate) fn check(t: f64, s: &State) -> Result<(), SimError> {
     if let Some(i) = s.iter().position(|v| !v.is_finite()) {
         const NAMES: [&str; STATE_LEN] = [
             "q1", "q2", "qd1", "qd2", "y1", "y2", "ydot1", "ydot2", "phi1", "phi2",
@@ -264,7 +431,8 @@ fn check(t: f64, s: &State) -> Result<(), SimError> {
     Ok(())
 }
 
-fn sample(t: f64, s: &State, o: &Outputs) -> Sample {
+/// The recorded sample of a state and its outputs at time `t`.
+pub(crate) fn sample(t: f64, s: &State, o: &Outputs) -> Sample {
     Sample {
         t,
         q: [s[0], s[1]],
@@ -287,47 +455,29 @@ pub fn simulate(params: &Params) -> Result<Run, SimError> {
     simulate_with_progress(params, |_| true)
 }
 
+/// Steps between two calls of the progress callback.
+const PROGRESS_EVERY: u64 = 4096;
+
 /// Runs the simulation, calling `progress(fraction done)` every few thousand steps; the run stops
-/// with [`SimError::Cancelled`] when it returns `false`.
+/// with [`SimError::Cancelled`] when it returns `false`. The same loop as a
+/// [`Stepper`] advanced chunk by chunk without an external force.
 pub fn simulate_with_progress(
     params: &Params,
     mut progress: impl FnMut(f64) -> bool,
 ) -> Result<Run, SimError> {
-    params.validate()?;
-    let lp = ClosedLoop::new(params);
-    let mut s = lp.initial_state()?;
+    let mut stepper = Stepper::new(params)?;
     let n = params.steps();
-    let every = u64::from(params.sim.record_every);
-    let dt = params.sim.dt;
-    let h6 = dt / 6.0;
     let mut samples = Vec::with_capacity(params.samples() as usize);
-    let mut tt = lp.time_terms(0.0);
-    for k in 0..n {
-        let t = k as f64 * dt;
-        let t_next = (k + 1) as f64 * dt;
-        let tt_half = lp.time_terms((k as f64 + 0.5) * dt);
-        let tt_next = lp.time_terms(t_next);
-        let stage =
-            |tt: &TimeTerms, x: &State| lp.eval_at(tt, x).map_err(|e| e.into_sim_error(tt.t, x));
-        let (k1, out) = stage(&tt, &s)?;
-        if k % every == 0 {
-            samples.push(sample(t, &s, &out));
-        }
-        let (k2, _) = stage(&tt_half, &axpy(&s, 0.5 * dt, &k1))?;
-        let (k3, _) = stage(&tt_half, &axpy(&s, 0.5 * dt, &k2))?;
-        let (k4, _) = stage(&tt_next, &axpy(&s, dt, &k3))?;
-        tt = tt_next;
-        for i in 0..STATE_LEN {
-            s[i] += h6 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
-        }
-        check(t_next, &s)?;
-        if (k + 1) % 4096 == 0 && !progress((k + 1) as f64 / n as f64) {
-            return Err(SimError::Cancelled { t: t_next });
+    let mut done = 0;
+    while done < n {
+        let chunk = (n - done).min(PROGRESS_EVERY - done % PROGRESS_EVERY);
+        stepper.advance(chunk, External::None, |s| samples.push(s))?;
+        done += chunk;
+        if done % PROGRESS_EVERY == 0 && done < n && !progress(done as f64 / n as f64) {
+            return Err(SimError::Cancelled { t: stepper.time() });
         }
     }
-    let t_end = n as f64 * dt;
-    let (_, out) = lp.eval(t_end, &s)?;
-    samples.push(sample(t_end, &s, &out));
+    samples.push(stepper.sample_now(External::None)?);
     progress(1.0);
     Ok(Run {
         params: params.clone(),

@@ -1,7 +1,9 @@
-//! Golden files of the four scenarios (repo root `tests/golden/`): the SHA-256 of each run's full
-//! CSV (`Run::to_csv`) and every 500th row of it, so that a mismatch says where it starts. The
-//! files are compiled in with `include_str!`, so the same test asserts the same bits natively, in
-//! Node and in Chromium.
+//! Golden files (repo root `tests/golden/`): the SHA-256 of each run's full CSV and every 500th
+//! row of it, so that a mismatch says where it starts. The four scenarios with the default CSV
+//! (`Run::to_csv`); three runs of the real robot's loop (MODEL.md Sections 13-15: sampled,
+//! noisy, delayed, pushed) with the terms of (47) (`Run::to_csv_with_terms`). The files are
+//! compiled in with `include_str!`, so the same test asserts the same bits natively, in Node and
+//! in Chromium.
 //!
 //! Regenerate (natively only) after an intended change of the numbers:
 //!
@@ -14,7 +16,7 @@ wasm_bindgen_test::wasm_bindgen_test_configure!(run_in_browser);
 
 mod common;
 
-use impedance_core::{Scenario, CSV_HEADER};
+use impedance_core::{simulate, Params, Run, Scenario, CSV_HEADER};
 use sha2::{Digest, Sha256};
 use wasm_bindgen_test::wasm_bindgen_test;
 
@@ -26,25 +28,75 @@ struct Golden {
     rows: &'static str,
 }
 
-fn golden(s: Scenario) -> Golden {
-    match s {
-        Scenario::Paper1 => Golden {
+fn golden_of(name: &str) -> Golden {
+    match name {
+        "paper-1" => Golden {
             sha256: include_str!("../../../tests/golden/paper-1.sha256"),
             rows: include_str!("../../../tests/golden/paper-1.rows.csv"),
         },
-        Scenario::Paper2 => Golden {
+        "paper-2" => Golden {
             sha256: include_str!("../../../tests/golden/paper-2.sha256"),
             rows: include_str!("../../../tests/golden/paper-2.rows.csv"),
         },
-        Scenario::Paper3 => Golden {
+        "paper-3" => Golden {
             sha256: include_str!("../../../tests/golden/paper-3.sha256"),
             rows: include_str!("../../../tests/golden/paper-3.rows.csv"),
         },
-        Scenario::Paper4 => Golden {
+        "paper-4" => Golden {
             sha256: include_str!("../../../tests/golden/paper-4.sha256"),
             rows: include_str!("../../../tests/golden/paper-4.rows.csv"),
         },
+        "paper-3-1khz-noisy" => Golden {
+            sha256: include_str!("../../../tests/golden/paper-3-1khz-noisy.sha256"),
+            rows: include_str!("../../../tests/golden/paper-3-1khz-noisy.rows.csv"),
+        },
+        "paper-4-2khz-delay1-noisy" => Golden {
+            sha256: include_str!("../../../tests/golden/paper-4-2khz-delay1-noisy.sha256"),
+            rows: include_str!("../../../tests/golden/paper-4-2khz-delay1-noisy.rows.csv"),
+        },
+        "paper-1-push" => Golden {
+            sha256: include_str!("../../../tests/golden/paper-1-push.sha256"),
+            rows: include_str!("../../../tests/golden/paper-1-push.rows.csv"),
+        },
+        _ => Golden {
+            sha256: "",
+            rows: "",
+        },
     }
+}
+
+/// The real robot's runs: 2 s each.
+fn real_robot(name: &str) -> Params {
+    let mut p = match name {
+        "paper-3-1khz-noisy" => {
+            let mut p = Params::preset(Scenario::Paper3);
+            p.controller.rate_hz = Some(1000.0);
+            p.sensor.position_noise = 1e-5;
+            p.sensor.velocity_noise = 0.01;
+            p.sensor.force_noise = 0.1;
+            p.sensor.seed = 7;
+            p
+        }
+        "paper-4-2khz-delay1-noisy" => {
+            let mut p = Params::preset(Scenario::Paper4);
+            p.controller.rate_hz = Some(2000.0);
+            p.controller.delay_ticks = 1;
+            p.sensor.position_noise = 1e-5;
+            p.sensor.velocity_noise = 0.01;
+            p.sensor.force_noise = 0.1;
+            p.sensor.seed = 3;
+            p
+        }
+        _ => {
+            let mut p = Params::preset(Scenario::Paper1);
+            p.push.force = [3.0, -2.0];
+            p.push.start = 1.0;
+            p.push.duration = 0.5;
+            p
+        }
+    };
+    p.sim.duration = 2.0;
+    p
 }
 
 fn hex(bytes: &[u8]) -> String {
@@ -69,41 +121,54 @@ fn sampled_rows(csv: &str) -> String {
 }
 
 #[cfg(not(target_arch = "wasm32"))]
-fn bless(s: Scenario, sha: &str, rows: &str) -> bool {
+fn bless(name: &str, sha: &str, rows: &str) -> bool {
     if std::env::var_os("IMPEDANCE_BLESS").is_none() {
         return false;
     }
     let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../tests/golden");
     std::fs::create_dir_all(&dir).unwrap();
-    std::fs::write(dir.join(format!("{}.sha256", s.name())), format!("{sha}\n")).unwrap();
-    std::fs::write(dir.join(format!("{}.rows.csv", s.name())), rows).unwrap();
-    eprintln!("blessed {}: {sha}", s.name());
+    std::fs::write(dir.join(format!("{name}.sha256")), format!("{sha}\n")).unwrap();
+    std::fs::write(dir.join(format!("{name}.rows.csv")), rows).unwrap();
+    eprintln!("blessed {name}: {sha}");
     true
 }
 
 #[cfg(target_arch = "wasm32")]
-fn bless(_: Scenario, _: &str, _: &str) -> bool {
+fn bless(_: &str, _: &str, _: &str) -> bool {
     false
 }
 
 fn check(s: Scenario) {
     let run = common::preset_run(s);
     let csv = run.to_csv();
-    assert_eq!(csv.lines().count(), run.samples.len() + 1);
     assert_eq!(csv.lines().next(), Some(CSV_HEADER));
+    check_csv(s.name(), run, &csv);
+}
+
+fn check_real_robot(name: &str) {
+    let run = simulate(&real_robot(name)).unwrap_or_else(|e| panic!("{name}: {e}"));
+    let csv = run.to_csv_with_terms();
+    assert_eq!(
+        csv.lines().next(),
+        Some(impedance_core::record::CSV_HEADER_WITH_TERMS)
+    );
+    check_csv(name, &run, &csv);
+}
+
+fn check_csv(name: &str, run: &Run, csv: &str) {
+    assert_eq!(csv.lines().count(), run.samples.len() + 1);
     let sha = hex(&Sha256::digest(csv.as_bytes()));
-    let rows = sampled_rows(&csv);
-    if bless(s, &sha, &rows) {
+    let rows = sampled_rows(csv);
+    if bless(name, &sha, &rows) {
         return;
     }
-    let g = golden(s);
+    let g = golden_of(name);
     assert!(
         !g.rows.is_empty() && !g.sha256.trim().is_empty(),
-        "{}: empty golden files; run `IMPEDANCE_BLESS=1 cargo test -p impedance-core --test golden`",
-        s.name()
+        "{name}: empty golden files; run `IMPEDANCE_BLESS=1 cargo test -p impedance-core --test golden`"
     );
     // Where does it start to differ?
-    let header: Vec<&str> = CSV_HEADER.split(',').collect();
+    let header: Vec<&str> = csv.lines().next().unwrap_or_default().split(',').collect();
     for (k, (got, want)) in rows.lines().zip(g.rows.lines()).enumerate().skip(1) {
         if got != want {
             let col = got
@@ -114,9 +179,8 @@ fn check(s: Scenario) {
             let a: Vec<&str> = got.split(',').collect();
             let b: Vec<&str> = want.split(',').collect();
             panic!(
-                "{}: golden row {} (sample {}, t = {}) differs first in column `{}`: got {} want {}\n\
+                "{name}: golden row {} (sample {}, t = {}) differs first in column `{}`: got {} want {}\n\
                  got:  {got}\nwant: {want}",
-                s.name(),
                 k,
                 ((k - 1) * EVERY).min(run.samples.len() - 1),
                 b.first().copied().unwrap_or("?"),
@@ -129,14 +193,12 @@ fn check(s: Scenario) {
     assert_eq!(
         rows.lines().count(),
         g.rows.lines().count(),
-        "{}: number of golden rows",
-        s.name()
+        "{name}: number of golden rows"
     );
     assert_eq!(
         sha,
         g.sha256.trim(),
-        "{}: the sampled rows agree but the SHA-256 of the full CSV differs (between them)",
-        s.name()
+        "{name}: the sampled rows agree but the SHA-256 of the full CSV differs (between them)"
     );
 }
 
@@ -158,6 +220,21 @@ fn golden_paper_3() {
 #[wasm_bindgen_test(unsupported = test)]
 fn golden_paper_4() {
     check(Scenario::Paper4);
+}
+
+#[wasm_bindgen_test(unsupported = test)]
+fn golden_paper_3_at_1khz_noisy() {
+    check_real_robot("paper-3-1khz-noisy");
+}
+
+#[wasm_bindgen_test(unsupported = test)]
+fn golden_paper_4_at_2khz_delayed_and_noisy() {
+    check_real_robot("paper-4-2khz-delay1-noisy");
+}
+
+#[wasm_bindgen_test(unsupported = test)]
+fn golden_paper_1_pushed() {
+    check_real_robot("paper-1-push");
 }
 
 #[wasm_bindgen_test(unsupported = test)]

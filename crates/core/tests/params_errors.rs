@@ -442,3 +442,90 @@ fn whole_number_fields_name_the_field_value_and_range() {
     assert!(e.to_string().contains("controller.delay_ticks"), "{e}");
     assert!(e.to_string().contains("0.5"), "{e}");
 }
+
+/// MODEL.md Section 13: the control period must be a whole number (>= 1) of steps.
+#[wasm_bindgen_test(unsupported = test)]
+fn a_rate_whose_period_is_not_whole_steps_is_named() {
+    for (rate, dt) in [("3000", "1e-4"), ("20000", "1e-4"), ("1000", "3e-4")] {
+        match build_with(&[("controller.rate_hz", rate), ("sim.dt", dt)]) {
+            Err(e @ ParamError::RateNotWholeSteps { .. }) => {
+                let text = e.to_string();
+                assert!(text.contains("controller.rate_hz"), "{text}");
+                assert!(text.contains(rate) && text.contains("sim.dt"), "{text}");
+                assert_eq!(e.field(), Some("controller.rate_hz"));
+            }
+            other => panic!("rate {rate} at dt {dt}: {other:?}"),
+        }
+    }
+    for (rate, dt) in [
+        ("10000", "1e-4"),
+        ("1000", "1e-4"),
+        ("250", "1e-4"),
+        ("500", "2e-4"),
+    ] {
+        let p = build_with(&[("controller.rate_hz", rate), ("sim.dt", dt)])
+            .unwrap_or_else(|e| panic!("rate {rate} at dt {dt}: {e}"));
+        let want = (1.0 / (rate.parse::<f64>().unwrap() * dt.parse::<f64>().unwrap())).round();
+        assert_eq!(p.steps_per_tick(), Some(want as u64));
+    }
+    expect_out_of_range(&[("controller.rate_hz", "0")], "controller.rate_hz");
+    expect_out_of_range(&[("controller.rate_hz", "-1000")], "controller.rate_hz");
+    assert_eq!(
+        build_with(&[("controller.rate_hz", "null")])
+            .unwrap()
+            .steps_per_tick(),
+        None
+    );
+}
+
+/// Noise or a delay asked of the continuous-time loop is an error naming the field.
+#[wasm_bindgen_test(unsupported = test)]
+fn noise_and_delay_need_a_sampled_loop() {
+    for (path, v) in [
+        ("sensor.position_noise", "1e-4"),
+        ("sensor.velocity_noise", "0.01"),
+        ("sensor.force_noise", "0.1"),
+        ("controller.delay_ticks", "1"),
+    ] {
+        match build_with(&[(path, v)]) {
+            Err(ParamError::NeedsSampledLoop { field, value }) => {
+                assert_eq!(field, path);
+                assert_eq!(value, v.parse::<f64>().unwrap());
+            }
+            other => panic!("{path}: {other:?}"),
+        }
+        assert!(build_with(&[(path, v), ("controller.rate_hz", "1000")]).is_ok());
+    }
+    // The seed alone is harmless.
+    assert!(build_with(&[("sensor.seed", "5")]).is_ok());
+}
+
+#[wasm_bindgen_test(unsupported = test)]
+fn negative_noise_and_unknown_force_map_are_named() {
+    for path in [
+        "sensor.position_noise",
+        "sensor.velocity_noise",
+        "sensor.force_noise",
+    ] {
+        expect_out_of_range(&[("controller.rate_hz", "1000"), (path, "-0.1")], path);
+    }
+    expect_out_of_range(&[("push.duration", "-1")], "push.duration");
+    match build_with(&[("controller.force_map", "sideways")]) {
+        Err(e @ ParamError::WrongType { .. }) => {
+            assert_eq!(e.field(), Some("controller.force_map"));
+            let text = e.to_string();
+            assert!(text.contains("sideways") && text.contains("none"), "{text}");
+        }
+        other => panic!("{other:?}"),
+    }
+    let p = build_with(&[
+        ("controller.force_map", "none"),
+        ("controller.model_feedforward", "false"),
+    ])
+    .unwrap();
+    assert_eq!(
+        p.controller.force_map,
+        impedance_core::params::ForceMap::None
+    );
+    assert!(!p.controller.model_feedforward);
+}
