@@ -10,7 +10,6 @@
 mod params_cmd;
 mod plot;
 mod progress;
-mod report;
 mod reproduce;
 mod run_cmd;
 
@@ -52,6 +51,10 @@ enum Command {
         /// Write the recorded samples as CSV (`-` = stdout).
         #[arg(long, value_name = "FILE")]
         csv: Option<String>,
+        /// Append the five terms of (47) per joint to the CSV: tm1 tm2 (W p^), tf1 tf2 (force
+        /// feed-forward), tg1 tg2 (gamma M^ S_q), u1 u2 (robust u), ur1 ur2 (robust u_r).
+        #[arg(long, requires = "csv")]
+        terms: bool,
         /// Write the metrics JSON (`-` = stdout).
         #[arg(long, value_name = "FILE")]
         metrics: Option<String>,
@@ -89,11 +92,13 @@ fn main() -> ExitCode {
         Command::Run {
             source,
             csv,
+            terms,
             metrics,
             dump_params,
         } => run_cmd::run(
             &source,
             csv.as_deref(),
+            terms,
             metrics.as_deref(),
             dump_params.as_deref(),
         ),

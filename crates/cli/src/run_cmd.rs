@@ -111,6 +111,7 @@ pub fn metrics_json(m: &Metrics) -> String {
 pub fn run(
     src: &ParamSource,
     csv: Option<&str>,
+    terms: bool,
     metrics: Option<&str>,
     dump_params: Option<&str>,
 ) -> Result<ExitCode> {
@@ -130,7 +131,12 @@ pub fn run(
         write_out(d, &text)?;
     }
     if let Some(d) = csv {
-        write_out(d, &run.to_csv())?;
+        let text = if terms {
+            run.to_csv_with_terms()
+        } else {
+            run.to_csv()
+        };
+        write_out(d, &text)?;
     }
     match metrics {
         Some(d) => write_out(d, &metrics_json(&m))?,

@@ -346,8 +346,32 @@ fn reproduce_writes_report_data_and_pngs_and_keeps_the_readme() {
         .unwrap();
         assert!(m["torque_peak_nm"][0].as_f64().unwrap() > 1000.0);
     }
-    for f in ["sim3-force", "sim4-force", "sim2-eta", "sim4-eta"] {
+    for f in [
+        "sim3-force",
+        "sim4-force",
+        "sim2-eta",
+        "sim4-eta",
+        "real-robot-rates",
+        "real-robot-delay",
+        "real-robot-noise",
+        "sim1-terms",
+        "sim3-terms",
+        "impedance-push",
+    ] {
         assert_png(&out.join(format!("{f}.png")));
+        assert!(
+            report.contains(&format!("{f}.png")),
+            "REPORT.md lacks {f}.png"
+        );
+    }
+    for needle in [
+        "## Would it work on a real robot?",
+        "| 250 Hz | **the simulation diverged at t = ",
+        "## The anatomy of (47)",
+        "param_error_norm",
+        "## The impedance the controller achieves",
+    ] {
+        assert!(report.contains(needle), "REPORT.md lacks {needle}");
     }
 
     let text = fs::read_to_string(&readme).unwrap();
@@ -366,4 +390,83 @@ fn reproduce_writes_report_data_and_pngs_and_keeps_the_readme() {
         out.join("REPORT.md").to_str().unwrap(),
     ]);
     assert_error(&o, &["reproduce:begin"]);
+}
+
+#[test]
+fn terms_append_ten_columns_and_the_default_csv_stays_as_it_was() {
+    let o = cli(&["run", "-s", "paper-3", "--csv", "-", "--terms"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let text = stdout(&o);
+    let mut lines = text.lines();
+    let header = lines.next().unwrap();
+    assert_eq!(
+        header,
+        format!("{CSV_HEADER},tm1,tm2,tf1,tf2,tg1,tg2,u1,u2,ur1,ur2")
+    );
+    let plain = stdout(&cli(&["run", "-s", "paper-3", "--csv", "-"]));
+    assert_eq!(
+        plain,
+        simulate(&Params::preset(Scenario::Paper3))
+            .unwrap()
+            .to_csv()
+    );
+    for (with, without) in lines.zip(plain.lines().skip(1)) {
+        let cells: Vec<f64> = with.split(',').map(|c| c.parse().unwrap()).collect();
+        assert_eq!(cells.len(), 31);
+        // The first 21 columns are the default CSV's, the ten terms add up to tau.
+        assert!(with.starts_with(without));
+        for j in 0..2 {
+            let sum = cells[21 + j] + cells[23 + j] + cells[25 + j] + cells[27 + j] + cells[29 + j];
+            assert_eq!(sum, cells[15 + j], "{with}");
+        }
+    }
+    // --terms needs --csv.
+    assert_error(&cli(&["run", "--terms"]), &["--csv"]);
+}
+
+#[test]
+fn run_honours_the_real_robots_parameters_and_says_when_it_diverges() {
+    let metrics = |sets: &[&str]| -> serde_json::Value {
+        let mut args = vec!["run", "-s", "paper-3", "--set", "sim.duration=0.5"];
+        for s in sets {
+            args.extend(["--set", s]);
+        }
+        let o = cli(&args);
+        assert!(o.status.success(), "{sets:?}: {}", stderr(&o));
+        serde_json::from_str(&stdout(&o)).unwrap()
+    };
+    let base = metrics(&[]);
+    let sampled = metrics(&["controller.rate_hz=1000"]);
+    let noisy = metrics(&[
+        "controller.rate_hz=1000",
+        "sensor.force_noise=0.5",
+        "sensor.seed=4",
+    ]);
+    assert_ne!(base["torque_rms_nm"], sampled["torque_rms_nm"]);
+    assert_ne!(sampled["force_steady_n"], noisy["force_steady_n"]);
+    assert!(base["param_error_norm"].as_f64().unwrap() > 2.0);
+    assert!(base["apparent_impedance"].is_array());
+    let pushed = metrics(&[
+        "wall.enabled=false",
+        "push.force=[5,0]",
+        "push.start=0.2",
+        "push.duration=0.2",
+    ]);
+    assert_eq!(pushed["force_peak_n"].as_f64(), Some(5.0));
+    let o = cli(&["run", "-s", "paper-3", "--set", "controller.rate_hz=250"]);
+    assert_error(&o, &["diverged at t = 0.0", "rad/s"]);
+    let o = cli(&["run", "--set", "controller.rate_hz=3000"]);
+    assert_error(&o, &["controller.rate_hz", "whole number of steps"]);
+    let o = cli(&["run", "--set", "sensor.velocity_noise=0.1"]);
+    assert_error(&o, &["sensor.velocity_noise", "controller.rate_hz"]);
+    let o = cli(&[
+        "run",
+        "--set",
+        "controller.rate_hz=1000",
+        "--set",
+        "controller.delay_ticks=1.5",
+    ]);
+    assert_error(&o, &["controller.delay_ticks", "1.5", "whole number"]);
+    let o = cli(&["run", "--set", "controller.force_map=sideways"]);
+    assert_error(&o, &["controller.force_map", "none"]);
 }
