@@ -4,8 +4,6 @@
 //! plot. The CSV has Section 11's 21 columns ([`Column::BASE`]); with the terms of (47) it has 31
 //! ([`Column::ALL`], `tm1 ... ur2` appended after `eta`).
 
-use std::fmt::Write as _;
-
 use crate::params::Params;
 
 /// One column of the recorded samples, in CSV order.
@@ -265,7 +263,8 @@ pub struct Run {
 
 impl Run {
     /// The CSV text of Section 11's 21 columns: a header line, then one row per sample, every
-    /// number in Rust's shortest round-trip form, so that the text compares bit for bit.
+    /// number in its shortest round-trip form ([`write_number`]), so that the text compares bit
+    /// for bit.
     pub fn to_csv(&self) -> String {
         self.csv(COLUMNS, CSV_HEADER)
     }
@@ -298,6 +297,7 @@ impl Run {
 
 /// Appends one CSV row (with its newline).
 pub fn write_row(out: &mut String, row: &[f64]) {
+    use std::fmt::Write as _;
     for (i, v) in row.iter().enumerate() {
         if i > 0 {
             out.push(',');
@@ -306,4 +306,13 @@ pub fn write_row(out: &mut String, row: &[f64]) {
         let _ = write!(out, "{v}");
     }
     out.push('\n');
+}
+
+/// Appends a number in its shortest round-trip form, as the `ryu` crate writes it (`0.25`,
+/// `1e-5`, `-2.5e20`, `NaN`, `inf`) but without a trailing `.0` on whole numbers (`0`, `-3`,
+/// `100`). Reading the text back gives the same bits.
+#[inline]
+pub fn write_number(out: &mut String, buf: &mut ryu::Buffer, v: f64) {
+    let s = buf.format(v);
+    out.push_str(s.strip_suffix(".0").unwrap_or(s));
 }
