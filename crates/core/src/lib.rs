@@ -35,6 +35,7 @@
 //! | recorded samples, columns, CSV; the terms of (47) (Section 15) | [`record`] |
 //! | metrics of a run (Section 12), `param_error_norm` (Section 15) | [`metrics`] |
 //! | the impedance the controller achieves (Section 16) | [`apparent`] |
+//! | sweeps and Monte Carlo: specs, run index to parameters, rows, shards, merge, envelope (Section 17) | [`sweep`] |
 //! | parameters, presets, validation | [`params`] |
 //! | the paper's reported figures (Section 9) | [`paper`] |
 
@@ -54,6 +55,7 @@ pub mod regressor;
 pub mod sampling;
 pub mod sim;
 pub mod stepper;
+pub mod sweep;
 pub mod trajectory;
 
 pub use error::{ParamError, SimError};

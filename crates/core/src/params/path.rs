@@ -95,17 +95,28 @@ pub fn get(p: &Params, path: &str) -> Option<Value> {
 /// trusted: an unknown name, a group, a wrong type or a value out of range is an error that
 /// names the field.
 pub fn set(p: &Params, path: &str, value: Value) -> Result<Params, ParamError> {
-    let unknown = || ParamError::UnknownField { path: path.into() };
-    let keys = keys(path).ok_or_else(unknown)?;
+    set_many(p, [(path, value)])
+}
+
+/// The parameters with every `(path, value)` applied in order, then validated once (a sweep's
+/// cell sets several fields at a time). The same checks as [`set`].
+pub fn set_many<'a>(
+    p: &Params,
+    changes: impl IntoIterator<Item = (&'a str, Value)>,
+) -> Result<Params, ParamError> {
     let mut t = tree(p);
-    let node = slot_mut(&mut t, &keys).ok_or_else(unknown)?;
-    if node.is_object() {
-        return Err(ParamError::WrongType {
-            path: path.into(),
-            message: "a group of parameters, not one value".into(),
-        });
+    for (path, value) in changes {
+        let unknown = || ParamError::UnknownField { path: path.into() };
+        let keys = keys(path).ok_or_else(unknown)?;
+        let node = slot_mut(&mut t, &keys).ok_or_else(unknown)?;
+        if node.is_object() {
+            return Err(ParamError::WrongType {
+                path: path.into(),
+                message: "a group of parameters, not one value".into(),
+            });
+        }
+        *node = value;
     }
-    *node = value;
     super::builder::from_tree(t)
 }
 
