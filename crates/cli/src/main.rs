@@ -3,7 +3,9 @@
 //! - `run`: one simulation, its CSV and metrics (MODEL.md Sections 11 and 12);
 //! - `params`: every parameter with its unit, default, range and meaning;
 //! - `reproduce`: the paper's four simulations, a report beside the paper's figures, PNG plots,
-//!   and the README's reproduction table.
+//!   and the README's reproduction table;
+//! - `sweep`: grids and Monte Carlo runs of one setup, in parallel, one CSV row per run
+//!   (MODEL.md Section 17), sharded over machines and merged back (`sweep merge`).
 //!
 //! Every error goes to stderr with a non-zero exit status and says what was wrong and where.
 
@@ -12,6 +14,7 @@ mod plot;
 mod progress;
 mod reproduce;
 mod run_cmd;
+mod sweep_cmd;
 
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -71,6 +74,15 @@ enum Command {
         #[arg(long)]
         json: bool,
     },
+    /// Run a grid or a Monte Carlo sweep of one setup in parallel: one CSV row of metrics per
+    /// run (MODEL.md Section 17); `sweep merge` joins the outputs of its shards.
+    #[command(args_conflicts_with_subcommands = true)]
+    Sweep {
+        #[command(subcommand)]
+        command: Option<SweepCommand>,
+        #[command(flatten)]
+        args: Box<sweep_cmd::SweepArgs>,
+    },
     /// Run the paper's four simulations and write a report, CSVs, metrics and PNG plots.
     Reproduce {
         /// The output directory (created if missing).
@@ -83,6 +95,19 @@ enum Command {
         /// Exit non-zero if FILE's reproduction block is not the current table (for CI).
         #[arg(long, value_name = "FILE")]
         check_readme: Option<PathBuf>,
+    },
+}
+
+#[derive(Debug, Subcommand)]
+enum SweepCommand {
+    /// Merge the CSVs of a sweep's shards (any order) into its unsharded output, byte for byte.
+    Merge {
+        /// The shards' CSV files (every shard of one sweep, each once).
+        #[arg(required = true, value_name = "FILE")]
+        files: Vec<PathBuf>,
+        /// The merged CSV (`-` = stdout).
+        #[arg(long, value_name = "FILE", default_value = "-")]
+        out: String,
     },
 }
 
@@ -103,6 +128,14 @@ fn main() -> ExitCode {
             dump_params.as_deref(),
         ),
         Command::Params { scenario, json } => params_cmd::params(&scenario, json),
+        Command::Sweep {
+            command: Some(SweepCommand::Merge { files, out }),
+            ..
+        } => sweep_cmd::merge(&files, &out),
+        Command::Sweep {
+            command: None,
+            args,
+        } => sweep_cmd::sweep(&args),
         Command::Reproduce {
             out,
             readme,

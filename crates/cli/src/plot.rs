@@ -15,12 +15,12 @@ use plotters::style::FontStyle;
 static FONT: &[u8] = include_bytes!("../assets/DejaVuSans.ttf");
 
 /// The font family name the figures ask for.
-const FAMILY: &str = "sans-serif";
+pub(crate) const FAMILY: &str = "sans-serif";
 
 static REGISTER: Once = Once::new();
 
 /// Registers the embedded font once per process.
-fn register_font() -> Result<()> {
+pub(crate) fn register_font() -> Result<()> {
     let mut result = Ok(());
     REGISTER.call_once(|| {
         if plotters::style::register_font(FAMILY, FontStyle::Normal, FONT).is_err() {
@@ -102,6 +102,17 @@ impl Scale {
     }
 }
 
+/// A filled band between two curves over the same x values (an envelope's min and max).
+#[derive(Clone, Debug)]
+pub struct Band {
+    /// Its legend entry.
+    pub label: String,
+    /// Its colour (drawn translucent).
+    pub color: RGBColor,
+    /// `(x, lower, upper)`.
+    pub points: Vec<(f64, f64, f64)>,
+}
+
 /// One chart of a figure.
 #[derive(Clone, Debug)]
 pub struct Panel {
@@ -119,6 +130,8 @@ pub struct Panel {
     pub scale: Scale,
     /// The lines.
     pub series: Vec<Series>,
+    /// Filled bands, drawn under the lines.
+    pub bands: Vec<Band>,
     /// Where the legend goes.
     pub legend: SeriesLabelPosition,
 }
@@ -134,6 +147,7 @@ impl Panel {
             y_range: None,
             scale: Scale::Linear,
             series: Vec::new(),
+            bands: Vec::new(),
             legend: SeriesLabelPosition::UpperRight,
         }
     }
@@ -142,10 +156,10 @@ impl Panel {
 /// A linear f64 axis whose tick marks are given (plotters' `WithKeyPoints` does not keep the
 /// f64 formatter, so the axis is defined here).
 #[derive(Clone, Debug)]
-struct TickedAxis {
-    lo: f64,
-    hi: f64,
-    ticks: Vec<f64>,
+pub(crate) struct TickedAxis {
+    pub(crate) lo: f64,
+    pub(crate) hi: f64,
+    pub(crate) ticks: Vec<f64>,
 }
 
 impl Ranged for TickedAxis {
@@ -177,7 +191,7 @@ impl Ranged for TickedAxis {
 }
 
 /// "Nice" tick values covering `[lo, hi]`, about `n` of them.
-fn nice_ticks(lo: f64, hi: f64, n: usize) -> Vec<f64> {
+pub(crate) fn nice_ticks(lo: f64, hi: f64, n: usize) -> Vec<f64> {
     let span = (hi - lo).abs().max(1e-300);
     let raw = span / n.max(1) as f64;
     let mag = 10f64.powf(raw.log10().floor());
@@ -209,7 +223,7 @@ fn symlog_ticks(lo: f64, hi: f64, c: f64) -> Vec<f64> {
 }
 
 /// A tick label with just enough digits for the step between ticks.
-fn tick_label(v: f64, step: f64) -> String {
+pub(crate) fn tick_label(v: f64, step: f64) -> String {
     if v == 0.0 {
         return "0".into();
     }
@@ -239,12 +253,15 @@ pub fn legend_room(lo: f64, hi: f64, legend: &SeriesLabelPosition) -> (f64, f64)
 fn data_range(panel: &Panel, x0: f64, x1: f64) -> (f64, f64) {
     let mut lo = f64::INFINITY;
     let mut hi = f64::NEG_INFINITY;
-    for s in &panel.series {
-        for &(x, y) in &s.points {
-            if x >= x0 && x <= x1 && y.is_finite() {
-                lo = lo.min(y);
-                hi = hi.max(y);
-            }
+    let band_points = panel
+        .bands
+        .iter()
+        .flat_map(|b| b.points.iter().flat_map(|&(x, l, u)| [(x, l), (x, u)]));
+    let series_points = panel.series.iter().flat_map(|s| s.points.iter().copied());
+    for (x, y) in series_points.chain(band_points) {
+        if x >= x0 && x <= x1 && y.is_finite() {
+            lo = lo.min(y);
+            hi = hi.max(y);
         }
     }
     if !lo.is_finite() {
@@ -261,11 +278,17 @@ fn data_range(panel: &Panel, x0: f64, x1: f64) -> (f64, f64) {
 fn x_data_range(panel: &Panel) -> (f64, f64) {
     let mut lo = f64::INFINITY;
     let mut hi = f64::NEG_INFINITY;
-    for s in &panel.series {
-        for &(x, _) in &s.points {
-            lo = lo.min(x);
-            hi = hi.max(x);
-        }
+    let band_x = panel
+        .bands
+        .iter()
+        .flat_map(|b| b.points.iter().map(|p| p.0));
+    let series_x = panel
+        .series
+        .iter()
+        .flat_map(|s| s.points.iter().map(|p| p.0));
+    for x in series_x.chain(band_x) {
+        lo = lo.min(x);
+        hi = hi.max(x);
     }
     if !lo.is_finite() || hi <= lo {
         (0.0, 1.0)
@@ -348,6 +371,27 @@ where
         .draw()
         .map_err(|e| anyhow!("plot `{}`: {e}", panel.caption))?;
 
+    for b in &panel.bands {
+        let inside: Vec<&(f64, f64, f64)> = b
+            .points
+            .iter()
+            .filter(|(x, _, _)| *x >= x0 && *x <= x1)
+            .collect();
+        let outline: Vec<(f64, f64)> = inside
+            .iter()
+            .map(|&&(x, _, u)| (x, scale.fwd(u)))
+            .chain(inside.iter().rev().map(|&&(x, l, _)| (x, scale.fwd(l))))
+            .collect();
+        let fill = b.color.mix(0.3).filled();
+        let color = b.color;
+        chart
+            .draw_series(std::iter::once(Polygon::new(outline, fill)))
+            .map_err(|e| anyhow!("plot `{}`: {e}", panel.caption))?
+            .label(b.label.as_str())
+            .legend(move |(x, y)| {
+                Rectangle::new([(x, y - 6), (x + 28, y + 6)], color.mix(0.3).filled())
+            });
+    }
     for s in &panel.series {
         let style = ShapeStyle::from(s.color).stroke_width(s.width);
         let pts: Vec<(f64, f64)> = s
@@ -371,18 +415,15 @@ where
                     + PathElement::new(vec![(0, 0), (0, 0)], st)
             }
         };
-        match s.stroke {
-            Stroke::Solid => chart
-                .draw_series(LineSeries::new(pts, style))
-                .map_err(|e| anyhow!("plot `{}`: {e}", panel.caption))?
-                .label(s.label.as_str())
-                .legend(legend),
-            Stroke::Dashed => chart
-                .draw_series(DashedLineSeries::new(pts, 10, 6, style))
-                .map_err(|e| anyhow!("plot `{}`: {e}", panel.caption))?
-                .label(s.label.as_str())
-                .legend(legend),
-        };
+        let drawn = match s.stroke {
+            Stroke::Solid => chart.draw_series(LineSeries::new(pts, style)),
+            Stroke::Dashed => chart.draw_series(DashedLineSeries::new(pts, 10, 6, style)),
+        }
+        .map_err(|e| anyhow!("plot `{}`: {e}", panel.caption))?;
+        // A series without a label has no legend entry (one of many alike).
+        if !s.label.is_empty() {
+            drawn.label(s.label.as_str()).legend(legend);
+        }
     }
     chart
         .configure_series_labels()

@@ -35,7 +35,7 @@ mod merge;
 mod row;
 mod spec;
 
-pub use envelope::{Envelope, ENVELOPE_COLUMNS, ENVELOPE_HEADER};
+pub use envelope::{trace, Envelope, TracePoint, ENVELOPE_COLUMNS, ENVELOPE_HEADER};
 pub use merge::{merge, row_index};
 pub use row::{Metric, Row};
 pub use spec::{Axis, Distribution, Draw, Shard, Spacing};
