@@ -357,6 +357,10 @@ fn reproduce_writes_report_data_and_pngs_and_keeps_the_readme() {
         "sim1-terms",
         "sim3-terms",
         "impedance-push",
+        "robustness-sim1-settle",
+        "robustness-sim1-torque",
+        "robustness-sim1-settle-dt1e-3",
+        "robustness-sim3-envelope",
     ] {
         assert_png(&out.join(format!("{f}.png")));
         assert!(
@@ -370,6 +374,7 @@ fn reproduce_writes_report_data_and_pngs_and_keeps_the_readme() {
         "## The anatomy of (47)",
         "param_error_norm",
         "## The impedance the controller achieves",
+        "## Robustness: gains and arms",
     ] {
         assert!(report.contains(needle), "REPORT.md lacks {needle}");
     }

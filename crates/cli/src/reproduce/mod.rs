@@ -9,6 +9,7 @@
 //! | `figures.rs` | one function per figure of the paper's four simulations |
 //! | `real_robot.rs` | "Would it work on a real robot?": rates, delays, noise |
 //! | `anatomy.rs` | the terms of (47), `param_error_norm` beside rho, the achieved impedance |
+//! | `robustness.rs` | sweeps: Sim 1 over alpha x gamma, Sim 3 over arms within +-20 % |
 //! | `report.rs` | the reproduction table and REPORT.md's text |
 
 use std::fs;
@@ -27,6 +28,7 @@ mod anatomy;
 mod figures;
 mod real_robot;
 mod report;
+mod robustness;
 
 use report::Reproduced;
 
@@ -138,8 +140,11 @@ fn split_block<'a>(text: &'a str, file: &Path) -> Result<(&'a str, &'a str, &'a 
 /// The number of tasks the progress bar counts.
 fn task_count(all_contact: usize, all_adaptive: usize) -> u64 {
     // 4 runs, 3 figures each (error, tracking, torque), a force figure per contact run and an
-    // eta figure per adaptive run; then the real robot's section and the anatomy.
-    (4 + 4 * 3 + all_contact + all_adaptive) as u64 + real_robot::TASKS + anatomy::TASKS
+    // eta figure per adaptive run; then the real robot's section, the anatomy and the robustness.
+    (4 + 4 * 3 + all_contact + all_adaptive) as u64
+        + real_robot::TASKS
+        + anatomy::TASKS
+        + robustness::TASKS
 }
 
 /// `impedance-lab reproduce`.
@@ -196,6 +201,7 @@ pub fn reproduce(
         let mut text = report::report_md(&all, &figures);
         text.push_str(&robot);
         text.push_str(&anatomy);
+        text.push_str(&robustness::section(dir, &pb)?);
         let path = dir.join("REPORT.md");
         fs::write(&path, text).with_context(|| format!("cannot write {}", path.display()))?;
         let path = dir.join("reproduction-table.md");

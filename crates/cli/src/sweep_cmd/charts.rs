@@ -206,7 +206,11 @@ fn heatmap(
     .map_err(err(path))?;
     top.draw(&Text::new(
         format!(
-            "circle: the base setup; light grey with a red x: the run failed ({failed}); dark grey: {} ({null}); colour scale {}",
+            "framed: the base setup{}; light grey with a red x: the run failed ({failed}); dark grey: {} ({null}); colour scale {}",
+            match sweep.base_values().as_slice() {
+                [Some(a), Some(b)] => format!(" ({}, {})", short(*a), short(*b)),
+                _ => String::new(),
+            },
             if metric == Metric::SettleTimeS1 || metric == Metric::SettleTimeS2 { "never within 1 mm" } else { "null" },
             if scale.log { "logarithmic" } else { "linear" }
         ),
@@ -278,18 +282,21 @@ fn heatmap(
         if let (Some(px), Some(py)) = (ax.position(bx), ay.position(by)) {
             let inside = |p: f64, n: u32| p >= -0.5 && p <= f64::from(n) - 0.5;
             if inside(px, nx) && inside(py, ny) {
+                // A frame one cell wide around the base setup, so the cell's text stays legible.
+                let frame = |c: RGBColor, w: u32| {
+                    PathElement::new(
+                        vec![
+                            (px - 0.5, py - 0.5),
+                            (px + 0.5, py - 0.5),
+                            (px + 0.5, py + 0.5),
+                            (px - 0.5, py + 0.5),
+                            (px - 0.5, py - 0.5),
+                        ],
+                        ShapeStyle::from(c).stroke_width(w),
+                    )
+                };
                 chart
-                    .draw_series([
-                        Circle::new((px, py), 13, ShapeStyle::from(WHITE).stroke_width(5)),
-                        Circle::new((px, py), 13, ShapeStyle::from(BLACK).stroke_width(2)),
-                    ])
-                    .map_err(err(path))?;
-                chart
-                    .draw_series(std::iter::once(Text::new(
-                        format!("base ({}, {})", short(bx), short(by)),
-                        (px + 0.22, py + 0.3),
-                        TextStyle::from((FAMILY, 16).into_font()).color(&BLACK),
-                    )))
+                    .draw_series([frame(WHITE, 7), frame(BLACK, 3)])
                     .map_err(err(path))?;
             }
         }

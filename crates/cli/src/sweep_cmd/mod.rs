@@ -7,7 +7,7 @@
 //! parallel, then written in index order, so memory stays flat however many runs there are and
 //! the output does not depend on the number of threads.
 
-mod charts;
+pub(crate) mod charts;
 mod merge_cmd;
 
 use std::fs::File;
@@ -130,7 +130,8 @@ pub enum Cell {
 }
 
 impl Cell {
-    fn of(row: &Row, metric: Metric) -> Cell {
+    /// The cell of one row.
+    pub fn of(row: &Row, metric: Metric) -> Cell {
         match &row.outcome {
             Err(_) => Cell::Failed,
             Ok(m) => metric.value(m).map_or(Cell::Null, Cell::Value),
