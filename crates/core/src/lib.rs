@@ -32,11 +32,13 @@
 //! | metrics of a run | [`metrics`] |
 //! | parameters, presets, validation | [`params`] |
 //! | the paper's reported figures (Section 9) | [`paper`] |
+//! | deterministic sincos, tanh, exp for the hot loop | [`fastmath`] |
 
 pub mod controller;
 pub mod dynamics;
 pub mod environment;
 pub mod error;
+pub mod fastmath;
 pub mod impedance;
 pub mod kinematics;
 pub mod metrics;
