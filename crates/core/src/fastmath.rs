@@ -13,20 +13,21 @@
 //! ## Accuracy
 //!
 //! Errors in ulps of the exact result, measured against 256-bit mpmath values on 3.4 million
-//! random points (two seeded sweeps of `tests/data/fastmath_ref.py`'s generator, with the
-//! arguments closest to multiples of pi/2 and the method boundaries added). They are measured
-//! bounds, not proofs; `tests/fastmath.rs` asserts them on every target on 1,227 compiled-in
-//! reference points that include the worst cases found, and the distance to libm on dense grids.
+//! random points: `tests/data/fastmath_ref.py sweep 200000 777` and `... 4242` (which add the
+//! arguments closest to multiples of pi/2 and dense method boundaries), checked by the ignored
+//! test `sweep` of `tests/fastmath.rs`. They are measured bounds, not proofs. The default tests
+//! assert them on every target on 1,237 compiled-in reference points that include the worst cases
+//! found, and the distance to libm on dense grids.
 //!
 //! | function | fast path | max error | libm's own max error | distance to libm | fallback |
 //! |---|---|---|---|---|---|
 //! | [`sincos`] | -2^20 < x < 2^20 | 0.762 ulp | 0.767 ulp | at most 1 ulp | `libm::sincos` |
 //! | [`tanh`] | every x | 0.517 ulp | 2.17 ulp | at most 2 ulp (1 outside [1/32, 0.2554]) | none |
-//! | [`exp`] | -708 <= x <= 708 | 0.533 ulp | 0.856 ulp | at most 1 ulp | `libm::exp`; 0 below -746 |
+//! | [`exp`] | -700 <= x <= 700 | 0.533 ulp | 0.856 ulp | at most 1 ulp | `libm::exp`; 0 below -746 |
 //!
 //! libm's tanh is not within 1 ulp: musl's `expm1(-2x)` formula loses up to 2.17 ulp in
-//! [1/32, 0.2554], where the two can differ by 2 ulp (this tanh is the correctly rounded one
-//! there to within 0.517 ulp). Outside the fast ranges the results are libm's, bit for bit.
+//! [1/32, 0.2554], so there the two can differ by 2 ulp while this one stays within 0.517 ulp.
+//! Outside the fast ranges the results are libm's, bit for bit.
 //!
 //! NaN gives NaN and `±inf` behaves as in libm (`sincos(±inf)` is NaN, `tanh(±inf) = ±1`,
 //! `exp(-inf) = 0`, `exp(inf) = inf`), so a diverging run still ends in a non-finite state.
@@ -214,10 +215,11 @@ fn kernel_tail(x: f64, y: f64) -> (f64, f64) {
 // exp
 // ---------------------------------------------------------------------------------------------
 
-/// [`exp`] computes `|x| <= EXP_FAST_MAX` itself (results normal, between about 3.3e-308 and
-/// 3.0e307); below -746 it returns 0 (as libm: `exp(x) < 2^-1076`), and otherwise calls
-/// `libm::exp` (subnormal results, overflow, `±inf`, NaN).
-pub const EXP_FAST_MAX: f64 = 708.0;
+/// [`exp`] computes `|x| <= EXP_FAST_MAX` itself (results between 9.9e-305 and 1.0e304); below
+/// -746 it returns 0 (as libm: `exp(x) < 2^-1076`), and otherwise calls `libm::exp` (subnormal and
+/// near-subnormal results, overflow, `±inf`, NaN). Below -700 the correction `scale * tmp` would
+/// itself be subnormal and lose up to 0.2 ulp of the result.
+pub const EXP_FAST_MAX: f64 = 700.0;
 
 /// Below this `exp` is +0 (libm returns 0 below -745.1332191019411).
 const EXP_ZERO_BELOW: f64 = -746.0;
@@ -396,10 +398,10 @@ fn exp_parts(x: f64) -> (f64, f64) {
 /// `e^x`.
 ///
 /// **Accuracy**: at most 0.533 ulp (measured; the tests assert 0.54) from the exact value for
-/// `|x| <= 708` (0.508 ulp from the table, 0.533 from the polynomial near 0; libm's own error is up
-/// to 0.856 ulp), so within 1 ulp of `libm::exp`; `exp(0) = 1` exactly. Outside,
-/// the bits of `libm::exp`: +0 below -746, subnormal results between -745.13 and -708 (libm
-/// rounds them within 1 ulp of the subnormal spacing), `+inf` above 709.78.
+/// `|x| <= 700` (0.508 ulp from the table, 0.533 from the polynomial near 0; libm's own error is up
+/// to 0.856 ulp), so within 1 ulp of `libm::exp`; `exp(0) = 1` exactly. Outside, the bits of
+/// `libm::exp`: +0 below -746, subnormal results between -745.13 and -708.4 (libm rounds them
+/// within 1 ulp of the subnormal spacing), `+inf` above 709.78.
 ///
 /// **Method**: `x = k ln2/128 + r`, `e^x = 2^(k/128) e^r` with `2^(i/128)` from a table (as a
 /// double plus a relative correction) and a degree-5 polynomial for `e^r - 1`, `|r| <= ln2/256`;

@@ -3,7 +3,8 @@
 //! (pinned values and a hash over a grid), so that a changed polynomial, a reordered evaluation
 //! or a fused multiply-add shows on every target.
 //!
-//! The reference points (`tests/data/fastmath_ref.txt`, from `tests/data/fastmath_ref.py ref`)
+//! The reference points (`tests/data/fastmath_ref.txt`, from `tests/data/fastmath_ref.py ref`:
+//! each argument with the correctly rounded result and the exact one's distance to it in ulps)
 //! are compiled in, so the same assertions run natively, in Node and in Chromium.
 
 #[cfg(all(target_arch = "wasm32", feature = "browser-tests"))]
@@ -54,9 +55,9 @@ fn ulps(a: f64, b: f64) -> u64 {
     }
 }
 
-/// The ulp of the exact value `hi + lo` (`hi` its correct rounding): the spacing of doubles in
-/// its binade, 2^-1074 for subnormals.
-fn ulp_of(hi: f64, lo: f64) -> f64 {
+/// The ulp of the exact value (correctly rounded to `hi`, `frac` ulps away from it): the spacing
+/// of doubles in its binade, 2^-1074 for subnormals (the rule of `fastmath_ref.py`).
+fn ulp_of(hi: f64, frac: f64) -> f64 {
     let e = (hi.to_bits() >> 52) & 0x7ff; // biased exponent; the ulp is 2^(e - 1075)
     let u = match e {
         0 => f64::from_bits(1),
@@ -65,16 +66,16 @@ fn ulp_of(hi: f64, lo: f64) -> f64 {
     };
     // A power of two with the exact value just below it: the binade below, half the spacing.
     let power_of_two = hi.to_bits() & ((1 << 52) - 1) == 0;
-    if e > 1 && power_of_two && lo != 0.0 && (lo < 0.0) != (hi < 0.0) {
+    if e > 1 && power_of_two && frac != 0.0 && (frac < 0.0) != (hi < 0.0) {
         u * 0.5
     } else {
         u
     }
 }
 
-/// Error of `y` in ulps of the exact value `hi + lo`.
-fn err_ulps(y: f64, hi: f64, lo: f64) -> f64 {
-    ((y - hi) - lo).abs() / ulp_of(hi, lo)
+/// Error of `y` in ulps of the exact value `hi + frac ulp` (`(y - hi) / ulp` is exact).
+fn err_ulps(y: f64, hi: f64, frac: f64) -> f64 {
+    ((y - hi) / ulp_of(hi, frac) - frac).abs()
 }
 
 fn hex(s: &str) -> f64 {
@@ -194,11 +195,11 @@ fn measure(text: &str) -> Report {
                 let (s, c) = sincos(x);
                 let (ls, lc) = libm::sincos(x);
                 if x.abs() < SINCOS_FAST_MAX {
-                    let (sh, sl, ch, cl) = (hex(f[2]), hex(f[3]), hex(f[4]), hex(f[5]));
-                    r.sin.add(err_ulps(s, sh, sl), x);
-                    r.cos.add(err_ulps(c, ch, cl), x);
-                    r.libm_sin.add(err_ulps(ls, sh, sl), x);
-                    r.libm_cos.add(err_ulps(lc, ch, cl), x);
+                    let (sh, sf, ch, cf) = (hex(f[2]), hex(f[3]), hex(f[4]), hex(f[5]));
+                    r.sin.add(err_ulps(s, sh, sf), x);
+                    r.cos.add(err_ulps(c, ch, cf), x);
+                    r.libm_sin.add(err_ulps(ls, sh, sf), x);
+                    r.libm_cos.add(err_ulps(lc, ch, cf), x);
                 } else {
                     assert_eq!(
                         (s.to_bits(), c.to_bits()),
@@ -209,15 +210,15 @@ fn measure(text: &str) -> Report {
                 }
             }
             "th" => {
-                let (h, l) = (hex(f[2]), hex(f[3]));
-                r.tanh.add(err_ulps(tanh(x), h, l), x);
-                r.libm_tanh.add(err_ulps(libm::tanh(x), h, l), x);
+                let (h, fr) = (hex(f[2]), hex(f[3]));
+                r.tanh.add(err_ulps(tanh(x), h, fr), x);
+                r.libm_tanh.add(err_ulps(libm::tanh(x), h, fr), x);
             }
             "ex" => {
                 if x.abs() <= EXP_FAST_MAX {
-                    let (h, l) = (hex(f[2]), hex(f[3]));
-                    r.exp.add(err_ulps(exp(x), h, l), x);
-                    r.libm_exp.add(err_ulps(libm::exp(x), h, l), x);
+                    let (h, fr) = (hex(f[2]), hex(f[3]));
+                    r.exp.add(err_ulps(exp(x), h, fr), x);
+                    r.libm_exp.add(err_ulps(libm::exp(x), h, fr), x);
                 } else {
                     assert_eq!(
                         exp(x).to_bits(),
@@ -463,7 +464,7 @@ fn exp_within_one_ulp_of_libm() {
     let (worst, equal, count, at) = max_ulps(outside, |x| (exp(x), libm::exp(x)));
     assert!(
         worst == 0 && equal == count,
-        "exp outside [-708, 708] differs from libm at {at:e}"
+        "exp outside [-700, 700] differs from libm at {at:e}"
     );
 }
 
@@ -732,7 +733,7 @@ fn pinned_output_bits() {
         (-5.0, 0x3f7b993fe00d5376),
         (100.0, 0x48f3494a9b171bf5),
         (-700.0, 0x00d14f2b0fb9307f),
-        (707.5, 0x7fba1d2317f485aa),
+        (699.5, 0x7f01f0df6d72215e),
         (-3000.0, 0x0000000000000000),
     ];
     for (x, s, c) in sc {
@@ -787,7 +788,7 @@ fn cross_target_hash() {
         .chain(linspace(-0.0625, 0.0625, 50_000))
         .map(exp));
     let got = [sincos_bits, tanh_bits, exp_bits];
-    let want: [u64; 3] = [0x90042b0420587a5b, 0x1b6b6ec6110a7f16, 0xe636d4454475c9bd];
+    let want: [u64; 3] = [0x90042b0420587a5b, 0x1b6b6ec6110a7f16, 0x9bd04e5c151056e8];
     assert_eq!(
         got, want,
         "output bits changed: [0x{:016x}, 0x{:016x}, 0x{:016x}]",

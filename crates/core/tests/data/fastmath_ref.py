@@ -16,12 +16,13 @@ Needs `mpmath` (pip install mpmath; 1.3 used). Everything is seeded, so the outp
 
 Reference format, one point a line, all numbers as the hex of their f64 bits:
 
-    sc X SIN_HI SIN_LO COS_HI COS_LO
-    th X HI LO
-    ex X HI LO
+    sc X SIN SIN_FRAC COS COS_FRAC
+    th X HI FRAC
+    ex X HI FRAC
 
-where HI is the correctly rounded value and HI + LO the exact one to about 106 bits, so that a test
-can measure an error in fractions of an ulp: `((y - HI) - LO) / ulp`.
+where HI is the correctly rounded value and FRAC = (exact - HI) / ulp, in [-1/2, 1/2], with ulp
+the spacing of doubles in the exact value's binade (2^-1074 for subnormals). A test measures the
+error of y in ulps as `|(y - HI) / ulp - FRAC|`, exact to about 2^-50 ulp at every magnitude.
 """
 import math
 import random
@@ -55,9 +56,24 @@ def to_double(v):
     return f
 
 
+def ulp_of_exact(v, hi):
+    """The spacing of doubles in the binade of the exact value v (hi = v rounded)."""
+    if hi == 0 or abs(v) < mpmath.mpf(2) ** -1022:
+        return mpmath.mpf(2) ** -1074
+    e = math.frexp(abs(hi))[1] - 1  # 2^e <= |hi| < 2^(e+1)
+    if abs(mpmath.mpf(hi)) == mpmath.mpf(2) ** e and abs(v) < abs(mpmath.mpf(hi)):
+        e -= 1  # v lies just below a power of two
+    return mpmath.mpf(2) ** (max(e, -1022) - 52)
+
+
 def hilo(v):
+    """(HI, FRAC): the correct rounding of v and (v - HI) / ulp."""
     hi = to_double(v)
-    return hi, float(v - mpmath.mpf(hi))
+    if not math.isfinite(hi):
+        return hi, 0.0  # overflow: the correct rounding is inf
+    frac = float((v - mpmath.mpf(hi)) / ulp_of_exact(v, hi))
+    assert abs(frac) <= 0.5
+    return hi, frac
 
 
 def tables():
@@ -183,8 +199,8 @@ def ref(out):
     es += [rnd.uniform(-1, 1) for _ in range(100)]
     es += [rnd.uniform(-60, 0) for _ in range(60)]
     es += [rnd.choice([-1, 1]) * 2.0 ** rnd.uniform(-60, -1) for _ in range(40)]
-    es += [rnd.uniform(-745, -708) for _ in range(20)] + [rnd.uniform(708, 709.7) for _ in range(20)]
-    for b in [708.0, -708.0, 709.782712893384, -745.1332191019411, -745.1332191019412]:
+    es += [rnd.uniform(-745, -700) for _ in range(20)] + [rnd.uniform(700, 709.7) for _ in range(20)]
+    for b in [700.0, -700.0, 708.0, -708.0, 709.782712893384, -745.1332191019411, -745.1332191019412]:
         es += around(b, 2)
     es += HARD['ex']
     for x in es:
