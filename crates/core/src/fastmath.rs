@@ -376,7 +376,7 @@ const EXP_TABLE: [(u64, u64); 128] = [
     (0x3c5305c14160cc89, 0x3fffd3c22b8f71f1),
 ];
 
-/// `exp(x) = scale (1 + tmp)` for `|x| <= 709`: `scale = 2^(k/128)` exactly (`H` of the table
+/// `exp(x) = scale (1 + tmp)` for `|x| <= 700`: `scale = 2^(k/128)` exactly (`H` of the table
 /// times `2^e`), `|tmp| < 0.0028` (the table's `T` plus `exp(r) - 1`).
 #[inline(always)]
 fn exp_parts(x: f64) -> (f64, f64) {
@@ -403,9 +403,11 @@ fn exp_parts(x: f64) -> (f64, f64) {
 /// `libm::exp`: +0 below -746, subnormal results between -745.13 and -708.4 (libm rounds them
 /// within 1 ulp of the subnormal spacing), `+inf` above 709.78.
 ///
-/// **Method**: `x = k ln2/128 + r`, `e^x = 2^(k/128) e^r` with `2^(i/128)` from a table (as a
-/// double plus a relative correction) and a degree-5 polynomial for `e^r - 1`, `|r| <= ln2/256`;
-/// the scaling by `2^e` is an addition to the exponent bits.
+/// **Method**: for `|x| < 1/16` (the loop's `exp(-beta t)` at small `beta t`) the Taylor
+/// polynomial of degree 10, `1 + (x + x^2 P(x))`; otherwise `x = k ln2/128 + r`,
+/// `e^x = 2^(k/128) e^r` with `2^(i/128)` from a table (as a double plus a relative correction)
+/// and a degree-5 polynomial for `e^r - 1`, `|r| <= ln2/256`; the scaling by `2^e` is an addition
+/// to the exponent bits.
 ///
 /// **Special values**: NaN gives NaN, `exp(-inf) = 0`, `exp(inf) = inf` (through libm).
 #[inline]
