@@ -38,12 +38,14 @@
 //! | sweeps and Monte Carlo: specs, run index to parameters, rows, shards, merge, envelope (Section 17) | [`sweep`] |
 //! | parameters, presets, validation | [`params`] |
 //! | the paper's reported figures (Section 9) | [`paper`] |
+//! | deterministic sincos, tanh, exp for the hot loop | [`fastmath`] |
 
 pub mod apparent;
 pub mod controller;
 pub mod dynamics;
 pub mod environment;
 pub mod error;
+pub mod fastmath;
 pub mod impedance;
 pub mod kinematics;
 pub mod metrics;
