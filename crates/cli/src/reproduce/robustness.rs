@@ -248,7 +248,8 @@ fn power_law(points: &[(f64, f64, f64)]) -> Option<(f64, f64)> {
 fn map_text(s: &mut String, map: &Sweep, rows: &[Row], coarse: &[Row]) {
     let base = map.base();
     let (pa, pg) = (base.controller.alpha, base.controller.gamma);
-    let at = |r: &&Row| r.values == [pa, pg];
+    let near = |a: f64, b: f64| (a - b).abs() <= 1e-9 * b.abs();
+    let at = |r: &&Row| near(r.values[0], pa) && near(r.values[1], pg);
     let paper = rows.iter().find(at).and_then(|r| r.outcome.as_ref().ok());
     let failed = rows.iter().filter(|r| r.outcome.is_err()).count();
     let _ = writeln!(

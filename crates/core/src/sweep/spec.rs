@@ -13,7 +13,7 @@ use crate::params::{path, spec as param_spec};
 pub enum Spacing {
     /// Equal steps: `start + (stop - start) i / (count - 1)`.
     Linear,
-    /// Equal ratios: `exp(ln start + (ln stop - ln start) i / (count - 1))`; `start, stop > 0`.
+    /// Equal ratios: `start (stop / start)^(i / (count - 1))`; `start, stop > 0`.
     Log,
 }
 
@@ -188,10 +188,8 @@ impl Axis {
         let f = f64::from(i) / f64::from(self.count - 1);
         match self.spacing {
             Spacing::Linear => self.start + (self.stop - self.start) * f,
-            Spacing::Log => {
-                let (a, b) = (libm::log(self.start), libm::log(self.stop));
-                libm::exp(a + (b - a) * f)
-            }
+            // `start (stop / start)^f`: exact where it can be (log:10:1000:3 gives 100).
+            Spacing::Log => self.start * libm::pow(self.stop / self.start, f),
         }
     }
 
