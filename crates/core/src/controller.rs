@@ -21,10 +21,10 @@
 use nalgebra::{Matrix2, Vector2};
 
 use crate::dynamics::Body;
-use crate::kinematics::{inverse2, norm, Trig};
+use crate::kinematics::{inverse_from_det, norm, Trig};
 use crate::params::{ControllerKind, ControllerParams, ForceMap};
 use crate::record::Terms;
-use crate::regressor::{inertia_from_params, param_vector, regressor, ParamVector};
+use crate::regressor::{inertia_from_params, param_vector, ParamVector, W};
 
 /// The controller, with its estimated parameter vector `p^` computed once.
 #[derive(Clone, Debug)]
@@ -50,6 +50,8 @@ pub struct ControlInput {
     pub xdot: Vector2<f64>,
     /// Jacobian `J` (true lengths), m/rad.
     pub j: Matrix2<f64>,
+    /// `det J = l1 l2 sin q2`, m^2 (not singular: the caller checked).
+    pub det: f64,
     /// `Jdot`, m/(rad s).
     pub jdot: Matrix2<f64>,
     /// Measured contact force `Fe`, N.
@@ -92,13 +94,14 @@ impl Controller {
 
     /// `exp(-beta t)`, the decay of the boundary layers of `u` and `u_r`.
     pub fn decay(&self, t: f64) -> f64 {
-        libm::exp(-self.params.beta * t)
+        crate::fastmath::exp(-self.params.beta * t)
     }
 
     /// The torque law (47), or (57) for the adaptive kind. `None` when `J` cannot be inverted.
+    #[inline(always)]
     pub fn compute(&self, inp: &ControlInput) -> Option<ControlOutput> {
         let c = &self.params;
-        let j_inv = inverse2(&inp.j)?;
+        let j_inv = inverse_from_det(&inp.j, inp.det)?;
         // (18), (20)
         let e = inp.xt - inp.x;
         let edot = inp.xt_dot - inp.xdot;
@@ -109,10 +112,10 @@ impl Controller {
         let qp_ddot = j_inv * (xp_ddot - inp.jdot * qp_dot);
         let s_q = qp_dot - inp.qd;
         // Property 3 with the estimates: M^ qp_ddot + C^ qp_dot + G^ = W p^
-        let w = regressor(c.regressor, &inp.trig, &inp.qd, &qp_dot, &qp_ddot);
+        let w = W::new(c.regressor, &inp.trig, &inp.qd, &qp_dot, &qp_ddot);
         let m_hat = inertia_from_params(&self.p_hat, &inp.trig);
         let model = if c.model_feedforward {
-            w * self.p_hat
+            w.times(&self.p_hat)
         } else {
             Vector2::zeros()
         };
@@ -124,24 +127,26 @@ impl Controller {
         let decay = inp.decay;
         let s_norm = norm(&s_q);
         // (39)
-        let wts = w.transpose() * s_q;
+        let wts = w.transpose_times(&s_q);
         let den_u = c.rho * norm(&wts) + c.epsilon * s_norm * decay;
         let u = if s_norm > 0.0 && den_u > 0.0 {
-            (w * wts) * (c.rho * c.rho / den_u)
+            w.times(&wts) * (c.rho * c.rho / den_u)
         } else {
             Vector2::zeros()
         };
         // eta, or its adaptive estimate eta^ = W1^T phi^, W1 = [1, |qd|]
-        let qd_norm = norm(&inp.qd);
         let (eta, phi_dot) = match c.kind {
             ControllerKind::Robust => (c.eta, Vector2::zeros()),
-            ControllerKind::Adaptive => (
-                inp.phi[0] + inp.phi[1] * qd_norm,
-                Vector2::new(
-                    c.adaptation_gain * s_norm,
-                    c.adaptation_gain * qd_norm * s_norm,
-                ),
-            ),
+            ControllerKind::Adaptive => {
+                let qd_norm = norm(&inp.qd);
+                (
+                    inp.phi[0] + inp.phi[1] * qd_norm,
+                    Vector2::new(
+                        c.adaptation_gain * s_norm,
+                        c.adaptation_gain * qd_norm * s_norm,
+                    ),
+                )
+            }
         };
         let den_r = eta * s_norm + c.lambda * decay;
         let u_r = if den_r > 0.0 {

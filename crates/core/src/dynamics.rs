@@ -95,14 +95,41 @@ impl Body {
     }
 }
 
+/// Friction and disturbance of the plant (Table 1) with its constants prepared once.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Friction {
+    viscous: [f64; 2],
+    coulomb: [f64; 2],
+    inv_smoothing: f64,
+    disturbance: [f64; 2],
+}
+
+impl Friction {
+    /// The friction and disturbance of the plant parameters.
+    pub fn new(p: &PlantParams) -> Friction {
+        Friction {
+            viscous: p.viscous,
+            coulomb: p.coulomb,
+            inv_smoothing: 1.0 / p.coulomb_smoothing,
+            disturbance: p.disturbance,
+        }
+    }
+
+    /// `Fd qd + Fs(qd) + Td`, N m, with `Fs_i(v) = fs_i tanh(v / v_s)`: Coulomb friction
+    /// smoothed so that the ODE stays Lipschitz.
+    #[inline(always)]
+    pub fn torque(&self, qd: &Vector2<f64>) -> Vector2<f64> {
+        let f = |i: usize| {
+            self.viscous[i] * qd[i]
+                + self.coulomb[i] * crate::fastmath::tanh(qd[i] * self.inv_smoothing)
+                + self.disturbance[i]
+        };
+        Vector2::new(f(0), f(1))
+    }
+}
+
 /// Friction and disturbance torques `Fd qd + Fs(qd) + Td`, N m (Table 1), with
 /// `Fs_i(v) = fs_i tanh(v / v_s)`: Coulomb friction smoothed so that the ODE stays Lipschitz.
 pub fn friction_and_disturbance(p: &PlantParams, qd: &Vector2<f64>) -> Vector2<f64> {
-    let mut out = Vector2::zeros();
-    for i in 0..2 {
-        out[i] = p.viscous[i] * qd[i]
-            + p.coulomb[i] * libm::tanh(qd[i] / p.coulomb_smoothing)
-            + p.disturbance[i];
-    }
-    out
+    Friction::new(p).torque(qd)
 }

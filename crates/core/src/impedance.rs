@@ -8,6 +8,42 @@ use nalgebra::Vector2;
 
 use crate::params::ImpedanceParams;
 
+/// The impedance filter (14) with its constants prepared once (`1 / Md` per axis).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Filter {
+    inv_mass: [f64; 2],
+    damping: [f64; 2],
+    stiffness: [f64; 2],
+    f_ref: [f64; 2],
+}
+
+impl Filter {
+    /// The filter of the desired impedance.
+    pub fn new(p: &ImpedanceParams) -> Filter {
+        Filter {
+            inv_mass: [1.0 / p.mass[0], 1.0 / p.mass[1]],
+            damping: p.damping,
+            stiffness: p.stiffness,
+            f_ref: [p.force_reference, 0.0],
+        }
+    }
+
+    /// `yddot = Md^-1 (Fe - F_ref - Bd ydot - Kd y)`, m/s^2. Eq. (14).
+    #[inline(always)]
+    pub fn acceleration(
+        &self,
+        y: &Vector2<f64>,
+        ydot: &Vector2<f64>,
+        fe: &Vector2<f64>,
+    ) -> Vector2<f64> {
+        let a = |i: usize| {
+            (fe[i] - self.f_ref[i] - self.damping[i] * ydot[i] - self.stiffness[i] * y[i])
+                * self.inv_mass[i]
+        };
+        Vector2::new(a(0), a(1))
+    }
+}
+
 /// `yddot = Md^-1 (Fe - F_ref - Bd ydot - Kd y)`, m/s^2. Eq. (14); `F_ref = (force_reference, 0)`.
 pub fn filter_acceleration(
     p: &ImpedanceParams,
@@ -15,12 +51,7 @@ pub fn filter_acceleration(
     ydot: &Vector2<f64>,
     fe: &Vector2<f64>,
 ) -> Vector2<f64> {
-    let f_ref = [p.force_reference, 0.0];
-    let mut a = Vector2::zeros();
-    for i in 0..2 {
-        a[i] = (fe[i] - f_ref[i] - p.damping[i] * ydot[i] - p.stiffness[i] * y[i]) / p.mass[i];
-    }
-    a
+    Filter::new(p).acceleration(y, ydot, fe)
 }
 
 /// The analytic steady-state contact force along x, N (MODEL.md Section 4), for a wall at

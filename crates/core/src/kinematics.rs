@@ -6,6 +6,7 @@
 use nalgebra::{Matrix2, Vector2};
 
 use crate::error::SimError;
+use crate::fastmath;
 use crate::params::Elbow;
 
 /// `|det J|` below this (m^2) is a singular pose.
@@ -16,8 +17,8 @@ pub fn is_singular(det: f64) -> bool {
     !det.is_finite() || libm::fabs(det) < SINGULAR_DET
 }
 
-/// The sines and cosines of a pose, computed once (through `libm`) and shared by the kinematics,
-/// the plant, the regressor and the controller.
+/// The sines and cosines of a pose, computed once (through [`fastmath`]) and shared by the
+/// kinematics, the plant, the regressor and the controller.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Trig {
     /// cos q1
@@ -36,22 +37,62 @@ pub struct Trig {
 
 impl Trig {
     /// The trigonometry of `q` (rad). `cos(q1 + q2)` and `sin(q1 + q2)` come from the angle-sum
-    /// identities (two `libm::sincos` calls instead of three); they agree with a direct evaluation
+    /// identities (two `sincos` calls instead of three); they agree with a direct evaluation
     /// to within a few ulps, and are the same bits on every target.
+    #[inline(always)]
     pub fn new(q: &Vector2<f64>) -> Trig {
-        let (s1, c1) = libm::sincos(q[0]);
-        let (s2, c2) = libm::sincos(q[1]);
-        let c12 = c1 * c2 - s1 * s2;
-        let s12 = s1 * c2 + c1 * s2;
+        let (s1, c1) = fastmath::sincos(q[0]);
+        let (s2, c2) = fastmath::sincos(q[1]);
+        Trig::of(s1, c1, s2, c2)
+    }
+
+    #[inline(always)]
+    fn of(s1: f64, c1: f64, s2: f64, c2: f64) -> Trig {
         Trig {
             c1,
             s1,
             c2,
             s2,
-            c12,
-            s12,
+            c12: c1 * c2 - s1 * s2,
+            s12: s1 * c2 + c1 * s2,
         }
     }
+
+    /// The trigonometry of `q + dq` from that of `q` (`self`), for the RK4 stages of one step:
+    /// `sin(q + d) = sin q cos d + cos q sin d`, `cos(q + d) = cos q cos d - sin q sin d`, with
+    /// the sine and cosine of the small `d` by their series (to `d^9` and `d^10`: truncation
+    /// below 2^-64 relative for `|d| <= 1/16`). Within 2 ulp of [`Trig::new`] of `q + dq` (the
+    /// tests check it on every target); a `|dq_i|` above 1/16 rad falls back to [`Trig::new`].
+    #[inline(always)]
+    pub fn shifted(&self, dq: &Vector2<f64>, q_new: &Vector2<f64>) -> Trig {
+        if !(libm::fabs(dq[0]) <= SHIFT_MAX && libm::fabs(dq[1]) <= SHIFT_MAX) {
+            return Trig::new(q_new);
+        }
+        let (sd1, cd1) = small_sincos(dq[0]);
+        let (sd2, cd2) = small_sincos(dq[1]);
+        Trig::of(
+            self.s1 * cd1 + self.c1 * sd1,
+            self.c1 * cd1 - self.s1 * sd1,
+            self.s2 * cd2 + self.c2 * sd2,
+            self.c2 * cd2 - self.s2 * sd2,
+        )
+    }
+}
+
+/// The largest angle step (rad) that [`Trig::shifted`] takes by the series.
+pub const SHIFT_MAX: f64 = 0.0625;
+
+/// `(sin d, cos d)` for `|d| <= 1/16` by their Taylor series (odd to `d^9`, even to `d^10`).
+#[inline(always)]
+fn small_sincos(d: f64) -> (f64, f64) {
+    let z = d * d;
+    let s =
+        d + d * z * (-1.0 / 6.0 + z * (1.0 / 120.0 + z * (-1.0 / 5040.0 + z * (1.0 / 362_880.0))));
+    let c = 1.0
+        + z * (-0.5
+            + z * (1.0 / 24.0
+                + z * (-1.0 / 720.0 + z * (1.0 / 40_320.0 + z * (-1.0 / 3_628_800.0)))));
+    (s, c)
 }
 
 /// Link lengths, m.
@@ -65,6 +106,7 @@ pub struct Links {
 
 impl Links {
     /// End-effector position `X = [l1 c1 + l2 c12, l1 s1 + l2 s12]`, m. Eq. (5).
+    #[inline(always)]
     pub fn forward(&self, t: &Trig) -> Vector2<f64> {
         Vector2::new(
             self.l1 * t.c1 + self.l2 * t.c12,
@@ -73,13 +115,11 @@ impl Links {
     }
 
     /// Jacobian `J = dX/dq`, m/rad. Eq. (6).
+    #[inline(always)]
     pub fn jacobian(&self, t: &Trig) -> Matrix2<f64> {
-        Matrix2::new(
-            -self.l1 * t.s1 - self.l2 * t.s12,
-            -self.l2 * t.s12,
-            self.l1 * t.c1 + self.l2 * t.c12,
-            self.l2 * t.c12,
-        )
+        // The first column is (-X2, X1): the same bits as -l1 s1 - l2 s12 and l1 c1 + l2 c12.
+        let x = self.forward(t);
+        Matrix2::new(-x[1], -self.l2 * t.s12, x[0], self.l2 * t.c12)
     }
 
     /// `det J = l1 l2 sin q2`, m^2.
@@ -88,6 +128,7 @@ impl Links {
     }
 
     /// Time derivative of the Jacobian along the motion `qd` (rad/s), m/(rad s). Eq. (8).
+    #[inline(always)]
     pub fn jacobian_dot(&self, t: &Trig, qd: &Vector2<f64>) -> Matrix2<f64> {
         let w12 = qd[0] + qd[1];
         Matrix2::new(
@@ -130,6 +171,22 @@ impl Links {
 /// finite. Written out so that the operations (and so the bits) are fixed on every target.
 pub fn inverse2(m: &Matrix2<f64>) -> Option<Matrix2<f64>> {
     let det = m[(0, 0)] * m[(1, 1)] - m[(0, 1)] * m[(1, 0)];
+    if det == 0.0 || !det.is_finite() {
+        return None;
+    }
+    let inv = 1.0 / det;
+    Some(Matrix2::new(
+        m[(1, 1)] * inv,
+        -m[(0, 1)] * inv,
+        -m[(1, 0)] * inv,
+        m[(0, 0)] * inv,
+    ))
+}
+
+/// The inverse of a 2 x 2 matrix whose determinant `det` is known (`J`, with
+/// `det J = l1 l2 sin q2`), `None` when `det` is zero or not finite.
+#[inline(always)]
+pub fn inverse_from_det(m: &Matrix2<f64>, det: f64) -> Option<Matrix2<f64>> {
     if det == 0.0 || !det.is_finite() {
         return None;
     }

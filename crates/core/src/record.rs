@@ -295,15 +295,15 @@ impl Run {
     }
 }
 
-/// Appends one CSV row (with its newline).
+/// Appends one CSV row (with its newline): every number in its shortest round-trip form
+/// ([`write_number`]).
 pub fn write_row(out: &mut String, row: &[f64]) {
-    use std::fmt::Write as _;
-    for (i, v) in row.iter().enumerate() {
+    let mut buf = ryu::Buffer::new();
+    for (i, &v) in row.iter().enumerate() {
         if i > 0 {
             out.push(',');
         }
-        // Writing to a String cannot fail.
-        let _ = write!(out, "{v}");
+        write_number(out, &mut buf, v);
     }
     out.push('\n');
 }

@@ -5,8 +5,12 @@
 //! Two forms (MODEL.md Section 3): the Christoffel regressor (default, consistent with the
 //! skew-symmetric `C` that the stability proof needs) and the regressor printed in Table 3 (the
 //! factorisation `C'`, which equals `C` only when `qd_r = qd`).
+//!
+//! `p` also gives the plant's `M`, `C qd` and `G` directly ([`inertia_from_params`],
+//! [`coriolis_times`], [`gravity_from_params`]): the simulation's plant and the controller's
+//! model `M^` use these with the true and the estimated `p`.
 
-use nalgebra::{SMatrix, SVector, Vector2};
+use nalgebra::{Matrix2, SMatrix, SVector, Vector2};
 
 use crate::dynamics::Body;
 use crate::kinematics::Trig;
@@ -28,7 +32,86 @@ pub fn param_vector(b: &Body) -> ParamVector {
     ])
 }
 
-/// `W(q, qd, qd_r, qdd_r)` of Property 3 in the chosen form.
+/// The entries of `W` that can be nonzero: `W21 = W11`, `W24 = W14`, `W23 = W25 = 0`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct W {
+    /// `W11 = W21 = qdd_r1 + qdd_r2`.
+    pub w11: f64,
+    /// `W12`, the only entry where the two forms differ.
+    pub w12: f64,
+    /// `W13 = qdd_r1`.
+    pub w13: f64,
+    /// `W14 = W24 = cos(q1 + q2)`.
+    pub w14: f64,
+    /// `W15 = cos q1`.
+    pub w15: f64,
+    /// `W22 = c2 qdd_r1 + s2 qd1 qd_r1`.
+    pub w22: f64,
+}
+
+impl W {
+    /// `W(q, qd, qd_r, qdd_r)` of Property 3 in the chosen form (MODEL.md Section 3).
+    #[inline(always)]
+    pub fn new(
+        form: RegressorForm,
+        t: &Trig,
+        qd: &Vector2<f64>,
+        qd_r: &Vector2<f64>,
+        qdd_r: &Vector2<f64>,
+    ) -> W {
+        let (c2, s2) = (t.c2, t.s2);
+        let w12 = match form {
+            RegressorForm::Christoffel => {
+                c2 * (2.0 * qdd_r[0] + qdd_r[1])
+                    - s2 * (qd[1] * qd_r[0] + (qd[0] + qd[1]) * qd_r[1])
+            }
+            RegressorForm::Table3 => {
+                2.0 * c2 * qdd_r[0] + c2 * qdd_r[1]
+                    - s2 * qd[1] * qd_r[1]
+                    - 2.0 * s2 * qd[0] * qd_r[1]
+            }
+        };
+        W {
+            w11: qdd_r[0] + qdd_r[1],
+            w12,
+            w13: qdd_r[0],
+            w14: t.c12,
+            w15: t.c1,
+            w22: c2 * qdd_r[0] + s2 * qd[0] * qd_r[0],
+        }
+    }
+
+    /// `W p`.
+    #[inline(always)]
+    pub fn times(&self, p: &ParamVector) -> Vector2<f64> {
+        Vector2::new(
+            self.w11 * p[0] + self.w12 * p[1] + self.w13 * p[2] + self.w14 * p[3] + self.w15 * p[4],
+            self.w11 * p[0] + self.w22 * p[1] + self.w14 * p[3],
+        )
+    }
+
+    /// `W^T s`.
+    #[inline(always)]
+    pub fn transpose_times(&self, s: &Vector2<f64>) -> ParamVector {
+        ParamVector::from([
+            self.w11 * s[0] + self.w11 * s[1],
+            self.w12 * s[0] + self.w22 * s[1],
+            self.w13 * s[0],
+            self.w14 * s[0] + self.w14 * s[1],
+            self.w15 * s[0],
+        ])
+    }
+
+    /// The full 2 x 5 matrix.
+    pub fn matrix(&self) -> Regressor {
+        Regressor::from_row_slice(&[
+            self.w11, self.w12, self.w13, self.w14, self.w15, //
+            self.w11, self.w22, 0.0, self.w14, 0.0,
+        ])
+    }
+}
+
+/// `W(q, qd, qd_r, qdd_r)` of Property 3 in the chosen form, as a 2 x 5 matrix.
 pub fn regressor(
     form: RegressorForm,
     t: &Trig,
@@ -36,26 +119,37 @@ pub fn regressor(
     qd_r: &Vector2<f64>,
     qdd_r: &Vector2<f64>,
 ) -> Regressor {
-    let (c2, s2) = (t.c2, t.s2);
-    let w11 = qdd_r[0] + qdd_r[1];
-    let w12 = match form {
-        RegressorForm::Christoffel => {
-            c2 * (2.0 * qdd_r[0] + qdd_r[1]) - s2 * (qd[1] * qd_r[0] + (qd[0] + qd[1]) * qd_r[1])
-        }
-        RegressorForm::Table3 => {
-            2.0 * c2 * qdd_r[0] + c2 * qdd_r[1] - s2 * qd[1] * qd_r[1] - 2.0 * s2 * qd[0] * qd_r[1]
-        }
-    };
-    let w22 = c2 * qdd_r[0] + s2 * qd[0] * qd_r[0];
-    Regressor::from_row_slice(&[
-        w11, w12, qdd_r[0], t.c12, t.c1, //
-        w11, w22, 0.0, t.c12, 0.0,
-    ])
+    W::new(form, t, qd, qd_r, qdd_r).matrix()
 }
 
 /// The inertia matrix built from a parameter vector: `M11 = p3 + p1 + 2 p2 c2`,
-/// `M12 = p1 + p2 c2`, `M22 = p1`, kg m^2. This is the `M^` of (47) and (34).
-pub fn inertia_from_params(p: &ParamVector, t: &Trig) -> nalgebra::Matrix2<f64> {
+/// `M12 = p1 + p2 c2`, `M22 = p1`, kg m^2. This is the plant's `M` of (58) for the true `p`,
+/// the `M^` of (47) and (34) for the estimated one.
+#[inline(always)]
+pub fn inertia_from_params(p: &ParamVector, t: &Trig) -> Matrix2<f64> {
     let m12 = p[0] + p[1] * t.c2;
-    nalgebra::Matrix2::new(p[2] + p[0] + 2.0 * p[1] * t.c2, m12, m12, p[0])
+    Matrix2::new(p[2] + p[0] + 2.0 * p[1] * t.c2, m12, m12, p[0])
+}
+
+/// `C(q, qd) v` in Christoffel form from a parameter vector, `h = p2 sin q2`:
+/// `[-h qd2 v1 - h (qd1 + qd2) v2, h qd1 v1]`, N m.
+#[inline(always)]
+pub fn coriolis_times(
+    p: &ParamVector,
+    t: &Trig,
+    qd: &Vector2<f64>,
+    v: &Vector2<f64>,
+) -> Vector2<f64> {
+    let h = p[1] * t.s2;
+    Vector2::new(
+        -h * qd[1] * v[0] - h * (qd[0] + qd[1]) * v[1],
+        h * qd[0] * v[0],
+    )
+}
+
+/// `G(q)` from a parameter vector: `[p5 c1 + p4 c12, p4 c12]`, N m.
+#[inline(always)]
+pub fn gravity_from_params(p: &ParamVector, t: &Trig) -> Vector2<f64> {
+    let g2 = p[3] * t.c12;
+    Vector2::new(p[4] * t.c1 + g2, g2)
 }

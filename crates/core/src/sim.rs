@@ -13,15 +13,18 @@
 use nalgebra::{Matrix2, Vector2};
 
 use crate::controller::{ControlInput, ControlOutput, Controller};
-use crate::dynamics::{friction_and_disturbance, Body};
+use crate::dynamics::{Body, Friction};
 use crate::environment::{contact_force, push_force, External, ExternalForce, NoForce};
 use crate::error::SimError;
-use crate::impedance::filter_acceleration;
+use crate::impedance::Filter;
 use crate::kinematics::{inverse2, is_singular, Links, Trig};
 use crate::params::Params;
 use crate::record::{Run, Sample, Terms};
+use crate::regressor::{
+    coriolis_times, gravity_from_params, inertia_from_params, param_vector, ParamVector,
+};
 use crate::stepper::Stepper;
-use crate::trajectory::desired;
+use crate::trajectory::desired_at_phase;
 
 /// Length of the ODE state.
 pub const STATE_LEN: usize = 10;
@@ -89,8 +92,14 @@ pub struct Held {
 pub struct ClosedLoop {
     params: Params,
     links: Links,
-    plant: Body,
+    /// The plant's `p` of (59): its `M`, `C` and `G` (Property 3).
+    plant: ParamVector,
+    friction: Friction,
+    filter: Filter,
     controller: Controller,
+    /// `(sin, cos)` of `w dt/2` and `w dt`, and `exp(-beta dt/2)`, `exp(-beta dt)`: the time terms
+    /// of a step's later stages from its first ([`ClosedLoop::time_terms_after`]).
+    shifts: [(f64, f64, f64); 2],
 }
 
 impl ClosedLoop {
@@ -103,8 +112,15 @@ impl ClosedLoop {
                 l1: plant.l1,
                 l2: plant.l2,
             },
-            plant,
+            plant: param_vector(&plant),
+            friction: Friction::new(&params.plant),
+            filter: Filter::new(&params.impedance),
             controller: Controller::new(&params.controller, &Body::from(&params.estimate)),
+            shifts: [0.5, 1.0].map(|f| {
+                let h = f * params.sim.dt;
+                let (s, c) = crate::fastmath::sincos(params.trajectory.frequency * h);
+                (s, c, crate::fastmath::exp(-params.controller.beta * h))
+            }),
         }
     }
 
@@ -135,10 +151,29 @@ impl ClosedLoop {
     /// What depends on time alone: the desired trajectory, `exp(-beta t)` and the push. RK4
     /// needs three distinct times per step, so this is computed three times, not four.
     pub fn time_terms(&self, t: f64) -> TimeTerms {
+        let (s, c) = crate::fastmath::sincos(self.params.trajectory.frequency * t);
         TimeTerms {
             t,
-            desired: desired(&self.params.trajectory, t),
+            phase: (s, c),
+            desired: desired_at_phase(&self.params.trajectory, s, c),
             decay: self.controller.decay(t),
+            push: push_force(&self.params.push, t),
+        }
+    }
+
+    /// The time terms half a step (`which = 0`) or a whole step (`which = 1`) after `tt`, at
+    /// `t`: the phase `w t` shifted by the angle-sum identities and `exp(-beta t)` by a factor,
+    /// instead of evaluated again (within a few ulps of [`ClosedLoop::time_terms`]).
+    #[inline(always)]
+    pub fn time_terms_after(&self, tt: &TimeTerms, which: usize, t: f64) -> TimeTerms {
+        let (sh, ch, eh) = self.shifts[which];
+        let (s0, c0) = tt.phase;
+        let (s, c) = (s0 * ch + c0 * sh, c0 * ch - s0 * sh);
+        TimeTerms {
+            t,
+            phase: (s, c),
+            desired: desired_at_phase(&self.params.trajectory, s, c),
+            decay: tt.decay * eh,
             push: push_force(&self.params.push, t),
         }
     }
@@ -146,7 +181,7 @@ impl ClosedLoop {
     /// One evaluation of the continuous-time closed loop at time `t` (s), without an external
     /// force: the state's derivative and the outputs.
     pub fn eval(&self, t: f64, s: &State) -> Result<(State, Outputs), SimError> {
-        self.eval_at(&self.time_terms(t), s, &NoForce)
+        self.eval_at(&self.time_terms(t), s, trig_of(s), &NoForce)
             .map_err(|e| e.into_sim_error(t, s))
     }
 
@@ -156,11 +191,10 @@ impl ClosedLoop {
         &self,
         tt: &TimeTerms,
         s: &State,
+        trig: Trig,
         ext: &E,
     ) -> Result<Sensed, EvalError> {
-        let q = Vector2::new(s[0], s[1]);
         let qd = Vector2::new(s[2], s[3]);
-        let trig = Trig::new(&q);
         let det = self.links.det_jacobian(&trig);
         if is_singular(det) {
             return Err(EvalError::Singular { det });
@@ -200,7 +234,7 @@ impl ClosedLoop {
         phi: Vector2<f64>,
     ) -> Result<(ControlOutput, Vector2<f64>), EvalError> {
         // (14), (15)
-        let yddot = filter_acceleration(&self.params.impedance, &y, &ydot, &m.fe);
+        let yddot = self.filter.acceleration(&y, &ydot, &m.fe);
         let d = &tt.desired;
         let input = ControlInput {
             decay: tt.decay,
@@ -209,6 +243,7 @@ impl ClosedLoop {
             x: m.x,
             xdot: m.xdot,
             j: m.j,
+            det: m.det,
             jdot: self.links.jacobian_dot(&m.trig, &qd),
             fe: m.fe,
             xt: d.x - y,
@@ -232,11 +267,11 @@ impl ClosedLoop {
         tau: &Vector2<f64>,
     ) -> Result<Vector2<f64>, EvalError> {
         let trig = &sensed.trig;
-        let m = self.plant.inertia(trig);
+        let m = inertia_from_params(&self.plant, trig);
         let rhs = tau
-            - self.plant.coriolis(trig, qd) * qd
-            - self.plant.gravity(trig)
-            - friction_and_disturbance(&self.params.plant, qd)
+            - coriolis_times(&self.plant, trig, qd, qd)
+            - gravity_from_params(&self.plant, trig)
+            - self.friction.torque(qd)
             - sensed.j.transpose() * sensed.fe;
         let m_inv = inverse2(&m).ok_or(EvalError::InertiaSingular)?;
         Ok(m_inv * rhs)
@@ -249,13 +284,14 @@ impl ClosedLoop {
         &self,
         tt: &TimeTerms,
         s: &State,
+        trig: Trig,
         ext: &E,
     ) -> Result<(State, Outputs), EvalError> {
         let qd = Vector2::new(s[2], s[3]);
         let y = Vector2::new(s[4], s[5]);
         let ydot = Vector2::new(s[6], s[7]);
         let phi = Vector2::new(s[8], s[9]);
-        let sensed = self.sense(tt, s, ext)?;
+        let sensed = self.sense(tt, s, trig, ext)?;
         let (out, yddot) = self.control(tt, &sensed, qd, y, ydot, phi)?;
         let qdd = self.plant_acceleration(&sensed, &qd, &out.tau)?;
         Ok((
@@ -304,20 +340,36 @@ impl ClosedLoop {
         &self,
         tt: &TimeTerms,
         s: &State,
+        trig: Trig,
         ext: &E,
         held: &Held,
     ) -> Result<(State, Outputs), EvalError> {
         let qd = Vector2::new(s[2], s[3]);
         let y = Vector2::new(s[4], s[5]);
         let ydot = Vector2::new(s[6], s[7]);
-        let sensed = self.sense(tt, s, ext)?;
-        let yddot = filter_acceleration(&self.params.impedance, &y, &ydot, &held.fe_m);
+        let sensed = self.sense(tt, s, trig, ext)?;
+        let yddot = self.filter.acceleration(&y, &ydot, &held.fe_m);
         let qdd = self.plant_acceleration(&sensed, &qd, &held.out.tau)?;
         Ok((
             derivative(&qd, &qdd, &ydot, &yddot, &held.out.phi_dot),
             outputs(tt, &sensed, &y, &held.out),
         ))
     }
+}
+
+/// The trigonometry of a state's joint angles.
+#[inline(always)]
+pub fn trig_of(s: &State) -> Trig {
+    Trig::new(&Vector2::new(s[0], s[1]))
+}
+
+/// The trigonometry of a stage's state `x` from that of the step's state `s` ([`Trig::shifted`]).
+#[inline(always)]
+pub fn trig_after(base: &Trig, s: &State, x: &State) -> Trig {
+    base.shifted(
+        &Vector2::new(x[0] - s[0], x[1] - s[1]),
+        &Vector2::new(x[0], x[1]),
+    )
 }
 
 #[inline(always)]
@@ -353,6 +405,8 @@ fn outputs(tt: &TimeTerms, sensed: &Sensed, y: &Vector2<f64>, out: &ControlOutpu
 pub struct TimeTerms {
     /// Time, s.
     pub t: f64,
+    /// `(sin w t, cos w t)` of the desired trajectory.
+    pub phase: (f64, f64),
     /// `Xd` and its derivatives at `t`.
     pub desired: crate::trajectory::Desired,
     /// `exp(-beta t)`.

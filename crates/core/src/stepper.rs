@@ -39,10 +39,13 @@ use std::collections::VecDeque;
 
 use crate::environment::{External, ExternalForce, NoForce};
 use crate::error::SimError;
+use crate::kinematics::Trig;
 use crate::noise::SplitMix64;
 use crate::params::Params;
 use crate::record::Sample;
-use crate::sim::{axpy, check, sample, ClosedLoop, Held, State, TimeTerms, STATE_LEN};
+use crate::sim::{
+    axpy, check, sample, trig_after, trig_of, ClosedLoop, Held, State, TimeTerms, STATE_LEN,
+};
 
 /// One measurement of the sampled loop's sensors.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -225,9 +228,10 @@ impl Stepper {
             return Err(e.clone());
         }
         let t = self.tt.t;
+        let trig = trig_of(&self.s);
         let out = match self.held(&ext) {
-            Ok(Some(held)) => self.lp.eval_held(&self.tt, &self.s, &ext, &held),
-            Ok(None) => self.lp.eval_at(&self.tt, &self.s, &ext),
+            Ok(Some(held)) => self.lp.eval_held(&self.tt, &self.s, trig, &ext, &held),
+            Ok(None) => self.lp.eval_at(&self.tt, &self.s, trig, &ext),
             Err(e) => Err(e),
         };
         match out {
@@ -253,7 +257,7 @@ impl Stepper {
             _ => {}
         }
         // A tick: measure the true state and force, act on the (delayed) measurement.
-        let sensed = self.lp.sense(&self.tt, &self.s, ext)?;
+        let sensed = self.lp.sense(&self.tt, &self.s, trig_of(&self.s), ext)?;
         let m = sm.measure(&self.s, sensed.fe.into());
         let held = self
             .lp
@@ -299,27 +303,31 @@ impl Stepper {
         let mut s = self.s;
         let mut tt = self.tt;
         let mut k = self.k;
-        let stage = |tt: &TimeTerms, x: &State| {
-            lp.eval_at(tt, x, ext)
+        let stage = |tt: &TimeTerms, x: &State, trig: Trig| {
+            lp.eval_at(tt, x, trig, ext)
                 .map_err(|e| e.into_sim_error(tt.t, x))
         };
         let result = (|| {
             while k < end {
                 let t_next = self.time_of(k + 1);
-                let tt_half = lp.time_terms(self.half_time_of(k));
-                let tt_next = lp.time_terms(t_next);
-                let (k1, out) = stage(&tt, &s)?;
+                let tt_half = lp.time_terms_after(&tt, 0, self.half_time_of(k));
+                let tt_next = lp.time_terms_after(&tt, 1, t_next);
+                let trig = trig_of(&s);
+                let (k1, out) = stage(&tt, &s, trig)?;
                 if k.is_multiple_of(every) {
                     record(sample(tt.t, &s, &out));
                 }
-                let (k2, _) = stage(&tt_half, &axpy(&s, 0.5 * dt, &k1))?;
-                let (k3, _) = stage(&tt_half, &axpy(&s, 0.5 * dt, &k2))?;
-                let (k4, _) = stage(&tt_next, &axpy(&s, dt, &k3))?;
+                let x2 = axpy(&s, 0.5 * dt, &k1);
+                let (k2, _) = stage(&tt_half, &x2, trig_after(&trig, &s, &x2))?;
+                let x3 = axpy(&s, 0.5 * dt, &k2);
+                let (k3, _) = stage(&tt_half, &x3, trig_after(&trig, &s, &x3))?;
+                let x4 = axpy(&s, dt, &k3);
+                let (k4, _) = stage(&tt_next, &x4, trig_after(&trig, &s, &x4))?;
                 for i in 0..STATE_LEN {
                     s[i] += h6 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
                 }
-                tt = tt_next;
                 k += 1;
+                tt = lp.time_terms(t_next);
                 check(t_next, &s)?;
             }
             Ok(())
@@ -352,26 +360,30 @@ impl Stepper {
                     what: "the sampled loop lost its clock".into(),
                 })?;
             let lp = &self.lp;
-            let stage = |tt: &TimeTerms, x: &State| {
-                lp.eval_held(tt, x, ext, &held)
+            let stage = |tt: &TimeTerms, x: &State, trig: Trig| {
+                lp.eval_held(tt, x, trig, ext, &held)
                     .map_err(|e| e.into_sim_error(tt.t, x))
             };
             let t_next = self.time_of(k + 1);
-            let tt_half = lp.time_terms(self.half_time_of(k));
-            let tt_next = lp.time_terms(t_next);
-            let (k1, out) = stage(&tt, &s)?;
+            let tt_half = lp.time_terms_after(&tt, 0, self.half_time_of(k));
+            let tt_next = lp.time_terms_after(&tt, 1, t_next);
+            let trig = trig_of(&s);
+            let (k1, out) = stage(&tt, &s, trig)?;
             if k.is_multiple_of(every) {
                 record(sample(tt.t, &s, &out));
             }
-            let (k2, _) = stage(&tt_half, &axpy(&s, 0.5 * dt, &k1))?;
-            let (k3, _) = stage(&tt_half, &axpy(&s, 0.5 * dt, &k2))?;
-            let (k4, _) = stage(&tt_next, &axpy(&s, dt, &k3))?;
+            let x2 = axpy(&s, 0.5 * dt, &k1);
+            let (k2, _) = stage(&tt_half, &x2, trig_after(&trig, &s, &x2))?;
+            let x3 = axpy(&s, 0.5 * dt, &k2);
+            let (k3, _) = stage(&tt_half, &x3, trig_after(&trig, &s, &x3))?;
+            let x4 = axpy(&s, dt, &k3);
+            let (k4, _) = stage(&tt_next, &x4, trig_after(&trig, &s, &x4))?;
             let mut next = s;
             for i in 0..STATE_LEN {
                 next[i] += h6 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
             }
             self.s = next;
-            self.tt = tt_next;
+            self.tt = lp.time_terms(t_next);
             self.k = k + 1;
             check(t_next, &self.s)?;
         }

@@ -18,8 +18,15 @@ pub struct Desired {
 
 /// The desired trajectory and its first two derivatives at `t` (s).
 pub fn desired(p: &TrajectoryParams, t: f64) -> Desired {
+    let (s, c) = crate::fastmath::sincos(p.frequency * t);
+    desired_at_phase(p, s, c)
+}
+
+/// The desired trajectory from `(sin w t, cos w t)`, computed by the caller (the RK4 stages of a
+/// step shift the phase by the angle-sum identities instead of evaluating it again).
+#[inline(always)]
+pub fn desired_at_phase(p: &TrajectoryParams, s: f64, c: f64) -> Desired {
     let w = p.frequency;
-    let (s, c) = libm::sincos(w * t);
     let [cx, cy] = p.center;
     let [ax, ay] = p.amplitude;
     Desired {

@@ -157,3 +157,76 @@ fn inverse_kinematics_unreachable_is_an_error_not_nan() {
         }
     }
 }
+
+/// Distance in ulps between two doubles of the same sign (or across zero).
+fn ulps(a: f64, b: f64) -> f64 {
+    let scale = f64::EPSILON * a.abs().max(b.abs()).max(f64::MIN_POSITIVE);
+    (a - b).abs() / scale
+}
+
+/// The RK4 stages take the step's trigonometry shifted by the angle-sum identities: within
+/// 2 ulp of a direct evaluation (of the larger of the pair's magnitudes, so near a zero of
+/// sin or cos the bound is absolute), for steps up to SHIFT_MAX; larger steps fall back to it.
+#[wasm_bindgen_test(unsupported = test)]
+fn shifted_trigonometry_agrees_with_a_direct_evaluation() {
+    use impedance_core::kinematics::SHIFT_MAX;
+    let mut rng = Rng::new(77);
+    let mut worst = 0.0f64;
+    for i in 0..20_000 {
+        let q = rng.vec2(-7.0, 7.0);
+        let scale = [1e-6, 1e-4, 1e-2, SHIFT_MAX][i % 4];
+        let dq = rng.vec2(-scale, scale);
+        let q2 = q + dq;
+        let shifted = Trig::new(&q).shifted(&(q2 - q), &q2);
+        let direct = Trig::new(&q2);
+        for (a, b) in [
+            (shifted.s1, direct.s1),
+            (shifted.c1, direct.c1),
+            (shifted.s2, direct.s2),
+            (shifted.c2, direct.c2),
+        ] {
+            // Relative to 1: sin and cos are bounded by 1 and the shift's error is absolute.
+            let e = (a - b).abs() / f64::EPSILON;
+            worst = worst.max(e);
+        }
+    }
+    assert!(worst <= 2.0, "worst {worst} ulp of 1");
+    // Beyond SHIFT_MAX the direct evaluation is used: the same bits.
+    let q = Vector2::new(0.3, -1.2);
+    let q2 = q + Vector2::new(0.5, 0.0);
+    assert_eq!(Trig::new(&q).shifted(&(q2 - q), &q2), Trig::new(&q2));
+}
+
+/// A step's later time terms (the phase shifted, exp(-beta t) by a factor) agree with a direct
+/// evaluation to a few ulps.
+#[wasm_bindgen_test(unsupported = test)]
+fn shifted_time_terms_agree_with_a_direct_evaluation() {
+    use impedance_core::sim::ClosedLoop;
+    use impedance_core::{Params, Scenario};
+    let mut p = Params::preset(Scenario::Paper1);
+    p.controller.beta = 0.7;
+    let lp = ClosedLoop::new(&p);
+    let dt = p.sim.dt;
+    for k in [0u64, 1, 17, 4999, 49_999] {
+        let t = k as f64 * dt;
+        let tt = lp.time_terms(t);
+        for (which, h) in [(0, 0.5), (1, 1.0)] {
+            let t2 = (k as f64 + h) * dt;
+            let a = lp.time_terms_after(&tt, which, t2);
+            let b = lp.time_terms(t2);
+            assert!(ulps(a.decay, b.decay) <= 2.0, "decay at {t2}");
+            for i in 0..2 {
+                for (x, y) in [
+                    (a.desired.x[i], b.desired.x[i]),
+                    (a.desired.v[i], b.desired.v[i]),
+                    (a.desired.a[i], b.desired.a[i]),
+                ] {
+                    assert!(
+                        (x - y).abs() <= 1e-15 * y.abs().max(1.0),
+                        "{x} vs {y} at {t2}"
+                    );
+                }
+            }
+        }
+    }
+}
