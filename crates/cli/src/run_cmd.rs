@@ -124,7 +124,6 @@ pub fn run(
     }
     let params = build_params(src)?;
     let run = simulate(&params, params.scenario.name())?;
-    let m = Metrics::of(&run);
     if let Some(d) = dump_params {
         let mut text = params.to_json();
         text.push('\n');
@@ -138,9 +137,10 @@ pub fn run(
         };
         write_out(d, &text)?;
     }
+    // The metrics only when they are written (the apparent impedance's fit is not free).
     match metrics {
-        Some(d) => write_out(d, &metrics_json(&m))?,
-        None if csv.is_none() => write_out("-", &metrics_json(&m))?,
+        Some(d) => write_out(d, &metrics_json(&Metrics::of(&run)))?,
+        None if csv.is_none() => write_out("-", &metrics_json(&Metrics::of(&run)))?,
         None => {}
     }
     Ok(ExitCode::SUCCESS)
