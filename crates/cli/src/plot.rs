@@ -8,6 +8,7 @@ use std::path::Path;
 use std::sync::Once;
 
 use anyhow::{anyhow, Context, Result};
+use impedance_core::palette::{self, Rgb};
 use plotters::prelude::*;
 use plotters::style::FontStyle;
 
@@ -28,6 +29,11 @@ fn register_font() -> Result<()> {
         }
     });
     result
+}
+
+/// A palette colour ([`impedance_core::palette`]) as plotters' colour.
+pub const fn rgb(c: Rgb) -> RGBColor {
+    RGBColor(c.0, c.1, c.2)
 }
 
 /// How a line is drawn.
@@ -344,7 +350,7 @@ where
                 Scale::SymLog { .. } => format!("{}", d.round()),
             }
         })
-        .bold_line_style(RGBColor(220, 220, 220))
+        .bold_line_style(rgb(palette::GRID))
         .draw()
         .map_err(|e| anyhow!("plot `{}`: {e}", panel.caption))?;
 

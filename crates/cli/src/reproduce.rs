@@ -6,11 +6,12 @@ use std::path::Path;
 use std::process::ExitCode;
 
 use anyhow::{bail, Context, Result};
+use impedance_core::palette;
 use impedance_core::record::Column;
 use impedance_core::{paper, simulate, Metrics, Params, Run, Scenario};
 use plotters::prelude::{RGBColor, SeriesLabelPosition, BLACK};
 
-use crate::plot::{figure, Panel, Scale, Series};
+use crate::plot::{figure, rgb, Panel, Scale, Series};
 use crate::progress;
 use crate::report::{self, FigureEntry, Reproduced};
 use crate::run_cmd::metrics_json;
@@ -20,12 +21,13 @@ pub const BEGIN: &str = "<!-- reproduce:begin -->";
 /// The marker that closes it.
 pub const END: &str = "<!-- reproduce:end -->";
 
-const BLUE: RGBColor = RGBColor(31, 119, 180);
-const ORANGE: RGBColor = RGBColor(255, 127, 14);
-const GREEN: RGBColor = RGBColor(44, 160, 44);
-const RED: RGBColor = RGBColor(214, 39, 40);
-const PURPLE: RGBColor = RGBColor(148, 103, 189);
-const GREY: RGBColor = RGBColor(127, 127, 127);
+// The page's palette (impedance_core::palette).
+const BLUE: RGBColor = rgb(palette::BLUE);
+const ORANGE: RGBColor = rgb(palette::ORANGE);
+const GREEN: RGBColor = rgb(palette::GREEN);
+const RED: RGBColor = rgb(palette::RED);
+const PURPLE: RGBColor = rgb(palette::PURPLE);
+const GREY: RGBColor = rgb(palette::GREY);
 
 const WIDTH: u32 = 1400;
 const PANEL_H: u32 = 520;

@@ -32,6 +32,7 @@
 //! | metrics of a run | [`metrics`] |
 //! | parameters, presets, validation | [`params`] |
 //! | the paper's reported figures (Section 9) | [`paper`] |
+//! | the colours of the page and the CLI's figures (no equation) | [`palette`] |
 
 pub mod controller;
 pub mod dynamics;
@@ -40,6 +41,7 @@ pub mod error;
 pub mod impedance;
 pub mod kinematics;
 pub mod metrics;
+pub mod palette;
 pub mod paper;
 pub mod params;
 pub mod record;
