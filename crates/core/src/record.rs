@@ -243,9 +243,44 @@ impl Sample {
         })
     }
 
-    /// One column's value.
+    /// One column's value (the same as `row()[c.index()]`, without building the row: the
+    /// page reads every plotted value through it).
     pub fn get(&self, c: Column) -> f64 {
-        self.row()[c.index()]
+        use Column::*;
+        let m = &self.terms;
+        match c {
+            T => self.t,
+            Q1 => self.q[0],
+            Q2 => self.q[1],
+            Qd1 => self.qd[0],
+            Qd2 => self.qd[1],
+            X1 => self.x[0],
+            X2 => self.x[1],
+            Xd1 => self.xd[0],
+            Xd2 => self.xd[1],
+            Xt1 => self.xt[0],
+            Xt2 => self.xt[1],
+            E1 => self.e[0],
+            E2 => self.e[1],
+            Fe1 => self.fe[0],
+            Fe2 => self.fe[1],
+            Tau1 => self.tau[0],
+            Tau2 => self.tau[1],
+            S1 => self.s[0],
+            S2 => self.s[1],
+            V => self.v,
+            Eta => self.eta,
+            Tm1 => m.model[0],
+            Tm2 => m.model[1],
+            Tf1 => m.force[0],
+            Tf2 => m.force[1],
+            Tg1 => m.gamma[0],
+            Tg2 => m.gamma[1],
+            U1 => m.u[0],
+            U2 => m.u[1],
+            Ur1 => m.u_r[0],
+            Ur2 => m.u_r[1],
+        }
     }
 
     /// `|S_q|`, rad/s.
