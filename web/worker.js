@@ -1,18 +1,30 @@
-// The exact run, off the main thread: the page posts { id, params } (a parameter JSON), the worker
-// answers { id, data } (Float64Array, 31 numbers per sample: Column::ALL) or { id, error } (the error's text).
+// The page's Web Worker: runs simulations off the main thread. The protocol is documented in
+// crates/web/src/worker.rs: every message is { id, kind, ... }; the answer echoes id and kind and
+// carries the result (typed arrays transferred, not copied) or { error }.
 import init, { simulate_flat } from '../pkg/impedance_web.js';
 
 const ready = init();
 
+// One handler per request kind: returns [answer fields, transferables].
+const HANDLERS = {
+  run(msg) {
+    const data = simulate_flat(msg.params);
+    return [{ data }, [data.buffer]];
+  },
+};
+
 self.onmessage = async (event) => {
-  const { id, params } = event.data;
+  const msg = event.data || {};
+  const { id, kind } = msg;
+  let t0 = performance.now();
   try {
     await ready;
-    const t0 = performance.now();
-    const data = simulate_flat(params);
-    const ms = performance.now() - t0;
-    self.postMessage({ id, data, ms }, [data.buffer]);
+    t0 = performance.now();
+    const handler = Object.prototype.hasOwnProperty.call(HANDLERS, kind) ? HANDLERS[kind] : null;
+    if (!handler) throw new Error(`unknown request kind ${JSON.stringify(String(kind))}`);
+    const [fields, transfer] = handler(msg);
+    self.postMessage({ id, kind, ms: performance.now() - t0, ...fields }, transfer);
   } catch (err) {
-    self.postMessage({ id, error: String(err && err.message ? err.message : err), ms: 0 });
+    self.postMessage({ id, kind, ms: performance.now() - t0, error: String(err && err.message ? err.message : err) });
   }
 };

@@ -15,7 +15,8 @@ const here = path.dirname(fileURLToPath(import.meta.url));
 export const OUT_DIR = process.env.IMPEDANCE_E2E_OUT || path.join(here, 'out');
 mkdirSync(OUT_DIR, { recursive: true });
 
-export const PLOTS = ['x1', 'x2', 'error', 'force', 'torque', 'sliding', 'eta', 'arm'];
+// The plots are not listed here: the page publishes them (window.__impedanceLab.plots, see
+// crates/web/src/telemetry.rs) and the tests read them with plotSpecs().
 export const SCENARIOS = ['paper-1', 'paper-2', 'paper-3', 'paper-4'];
 
 // A full 5 s run in a slow CI browser, with margin.
@@ -79,7 +80,11 @@ export async function openPage(browser, q = '', { wait = true, viewport = { widt
   page.on('pageerror', (e) => log.pageErrors.push(String(e && e.stack ? e.stack : e)));
   page.on('dialog', async (d) => {
     log.dialogs.push(`${d.type()}: ${d.message()}`);
-    await d.dismiss().catch(() => {});
+    try {
+      await d.dismiss();
+    } catch (e) {
+      log.dialogs.push(`dismissing failed: ${e}`);
+    }
   });
   const url = (await pageUrl()) + q;
   await page.goto(url, { waitUntil: 'load' });
@@ -102,6 +107,32 @@ export async function waitExact(page, timeout = T_RUN) {
 
 export async function runs(page) {
   return page.evaluate(() => Number(document.body.dataset.runs || 0));
+}
+
+/** The plots the page publishes: [{ name, title, yLabel, series: [{ column, label }], views }]. */
+export async function plotSpecs(page) {
+  return page.evaluate(() => window.__impedanceLab.plots);
+}
+
+/** The count of finished redraws for one reason (run, pin, unpin, view, ...), or of all. */
+export async function redraws(page, reason) {
+  return page.evaluate((r) => {
+    const lab = window.__impedanceLab;
+    return r ? lab.redrawsBy[r] : lab.redraws;
+  }, reason ?? null);
+}
+
+/** Runs `action` and waits until a redraw for `reason` has finished after it; returns lastRedraw. */
+export async function redrawFor(page, reason, action, timeout = T_RUN) {
+  const before = await redraws(page, reason);
+  await action();
+  await page.waitForFunction(([r, b]) => window.__impedanceLab.redrawsBy[r] > b, [reason, before], { timeout });
+  return page.evaluate(() => window.__impedanceLab.lastRedraw);
+}
+
+/** Waits until the page has nothing left to do (window.__impedanceLab.idle()). */
+export async function waitIdle(page, timeout = T_RUN) {
+  await page.waitForFunction(() => window.__impedanceLab.idle() === true, null, { timeout });
 }
 
 /** Waits for a redraw after `before` (a value of runs()); with exact, for the exact one. */
@@ -128,15 +159,6 @@ export async function snapshot(page) {
     for (const c of document.querySelectorAll('canvas[data-plot]')) out[c.dataset.plot] = c.toDataURL();
     return out;
   });
-}
-
-/** Waits until some plot's pixels differ from `snap` (for redraws that do not count as runs). */
-export async function waitChanged(page, snap, timeout = 10_000) {
-  await page.waitForFunction(
-    (old) => [...document.querySelectorAll('canvas[data-plot]')].some((c) => old[c.dataset.plot] !== c.toDataURL()),
-    snap,
-    { timeout, polling: 100 },
-  );
 }
 
 /** Names of the plots whose pixels differ between two snapshots. */
@@ -210,8 +232,8 @@ export async function text(page, sel) {
   }, sel);
 }
 
-export async function shot(page, name) {
-  await page.screenshot({ path: path.join(OUT_DIR, name + '.png'), fullPage: true });
+export async function shot(page, name, { fullPage = true } = {}) {
+  await page.screenshot({ path: path.join(OUT_DIR, name + '.png'), fullPage });
 }
 
 /** Clicks a download button and returns { name, bytes }. */

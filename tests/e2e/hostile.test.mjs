@@ -28,9 +28,10 @@ for (const [name, q] of HOSTILE) {
     try {
       await waitReady(page);
       await page.waitForLoadState('networkidle');
+      // The message is written with the page's first render: waiting for it must not time out.
       await page.waitForFunction(() => document.querySelectorAll('#messages > *').length > 0, null, {
         timeout: 10_000,
-      }).catch(() => {});
+      });
       const n = await page.locator('#messages > *').count();
       const msg = await text(page, '#messages');
       assert.ok(n > 0, `a message in #messages (has ${n}: "${msg}")`);

@@ -1,11 +1,15 @@
 // Slider-to-redraw latency: keyboard steps and mouse drags on a slider, the page's own latency
-// records (window.__impedanceLab.latencies), p50 and p95. Reports only: it never fails on a number
-// (speed belongs to benchmarks); it fails only when no latency was recorded at all.
+// records (window.__impedanceLab.latencies), p50 and p95 into tests/e2e/out/latency.json. The
+// figures are reported, never asserted (speed belongs to benchmarks); what is asserted can fail:
+// every preview was drawn and recorded, the page comes to rest, and the final redraw is the exact
+// run of the slider's final value on every canvas.
 import { test, before, after } from 'node:test';
 import assert from 'node:assert/strict';
 import { writeFileSync } from 'node:fs';
 import path from 'node:path';
-import { launch, openPage, sliderSel, waitExact, percentile, text, OUT_DIR, T_RUN } from './helpers.mjs';
+import {
+  launch, openPage, sliderSel, sliderValue, sameNumber, waitIdle, plotSpecs, percentile, text, OUT_DIR, T_RUN,
+} from './helpers.mjs';
 
 const SLIDER = 'controller.gamma';
 
@@ -19,20 +23,44 @@ after(async () => {
 
 const pause = (ms) => new Promise((r) => setTimeout(r, ms));
 
-test('slider-to-redraw latency (report only)', { timeout: 5 * T_RUN }, async () => {
+/** The page at rest shows the exact run of the slider's value, drawn on every canvas. */
+async function assertFinal(page, canvases, when) {
+  await waitIdle(page);
+  const lab = await page.evaluate((p) => ({
+    exact: window.__impedanceLab.exact,
+    shown: window.__impedanceLab.shownParam(p),
+    last: window.__impedanceLab.lastRedraw,
+  }), SLIDER);
+  const value = await sliderValue(page, SLIDER);
+  assert.equal(lab.exact, true, `${when}: the exact run`);
+  assert.ok(sameNumber(lab.shown, value), `${when}: the run on screen has gamma ${lab.shown}, the slider ${value}`);
+  assert.equal(lab.last.reason, 'run', `${when}: the last redraw is the run's`);
+  assert.deepEqual([...lab.last.canvases].sort(), [...canvases].sort(), `${when}: every canvas drawn`);
+  assert.equal(await text(page, '#error'), '', `${when}: no error`);
+}
+
+test('slider-to-redraw latency (figures reported; correctness asserted)', { timeout: 5 * T_RUN }, async () => {
   const { page, context } = await openPage(browser);
   try {
-    const start = await page.evaluate(() => window.__impedanceLab.latencies.length);
+    const canvases = (await plotSpecs(page)).map((p) => p.name);
+    const counts = () => page.evaluate(() => ({
+      latencies: window.__impedanceLab.latencies.length,
+      runs: window.__impedanceLab.runs,
+    }));
+    const start = await counts();
     const slider = page.locator(sliderSel(SLIDER));
+    await slider.scrollIntoViewIfNeeded();
 
-    // 30 keyboard steps, about 50 ms apart (the pace of a held arrow key).
+    // 30 keyboard steps, about 50 ms apart (the pace of a held arrow key): 15 up, 15 down.
+    const v0 = await sliderValue(page, SLIDER);
     await slider.focus();
     for (let i = 0; i < 30; i++) {
       await page.keyboard.press(i < 15 ? 'ArrowRight' : 'ArrowLeft');
       await pause(50);
     }
-    await waitExact(page);
-    const afterKeys = await page.evaluate(() => window.__impedanceLab.latencies.length);
+    await assertFinal(page, canvases, 'after the keys');
+    assert.ok(sameNumber(await sliderValue(page, SLIDER), v0), 'back where the keys started');
+    const afterKeys = await counts();
 
     // Mouse drags across the slider and back, 40 moves each, about 25 ms apart.
     const box = await slider.boundingBox();
@@ -40,7 +68,8 @@ test('slider-to-redraw latency (report only)', { timeout: 5 * T_RUN }, async () 
     const y = box.y + box.height / 2;
     const x0 = box.x + box.width * 0.2;
     const x1 = box.x + box.width * 0.8;
-    for (const [from, to] of [[x0, x1], [x1, x0]]) {
+    for (const [from, to] of [[x0, x1], [x1, x0 + box.width * 0.1]]) {
+      const before = await sliderValue(page, SLIDER);
       await page.mouse.move(from, y);
       await page.mouse.down();
       for (let i = 1; i <= 40; i++) {
@@ -48,17 +77,23 @@ test('slider-to-redraw latency (report only)', { timeout: 5 * T_RUN }, async () 
         await pause(25);
       }
       await page.mouse.up();
-      await waitExact(page);
+      assert.ok(!sameNumber(await sliderValue(page, SLIDER), before), 'the drag moved the slider');
+      await assertFinal(page, canvases, 'after a drag');
     }
+    const end = await counts();
 
     const all = await page.evaluate(() => window.__impedanceLab.latencies.slice());
-    const lat = all.slice(start).map(Number).filter(Number.isFinite);
+    const lat = all.slice(start.latencies).map(Number);
+    assert.ok(lat.length > 0, 'the page recorded slider-to-redraw latencies');
+    assert.ok(lat.every((l) => Number.isFinite(l) && l > 0), `every latency is a positive time: ${lat}`);
+    // Each recorded preview is a finished run; each input burst also ended with an exact run.
+    assert.ok(end.runs - start.runs >= lat.length + 3, `runs ${end.runs - start.runs} for ${lat.length} previews and 3 exact runs`);
     const sorted = [...lat].sort((a, b) => a - b);
     const report = {
       slider: SLIDER,
       count: lat.length,
-      keyboard: afterKeys - start,
-      mouse: all.length - afterKeys,
+      keyboard: afterKeys.latencies - start.latencies,
+      mouse: end.latencies - afterKeys.latencies,
       p50: percentile(sorted, 50),
       p95: percentile(sorted, 95),
       max: sorted.length ? sorted[sorted.length - 1] : null,
@@ -72,7 +107,6 @@ test('slider-to-redraw latency (report only)', { timeout: 5 * T_RUN }, async () 
         `p50 ${report.p50?.toFixed(1)} ms, p95 ${report.p95?.toFixed(1)} ms, max ${report.max?.toFixed(1)} ms; ` +
         `exact run: sim ${report.sim_ms} ms, draw ${report.draw_ms} ms`,
     );
-    assert.ok(lat.length > 0, 'the page recorded slider-to-redraw latencies');
   } finally {
     await context.close();
   }

@@ -1,10 +1,11 @@
-// The page: loads cleanly, the scenario picker, the controller kind, the wall and torque-limit
-// switches, URL parameters, the unreachable-start error, the pinned ghost, exports, screenshots.
+// The page: loads cleanly, the plots it publishes, the scenario picker, the controller kind, the
+// wall and torque-limit switches, URL parameters, the unreachable-start error, the pinned ghost,
+// the plots' views, the arm's player, the paper's notes, exports, screenshots.
 import { test, before, after } from 'node:test';
 import assert from 'node:assert/strict';
 import {
-  launch, openPage, snapshot, changed, waitChanged, redrawAfter, runs, waitRedraw, waitExact, setSlider, sliderValue,
-  numberValue, sameNumber, sliders, text, shot, download, query, PLOTS, SCENARIOS, T_RUN,
+  launch, openPage, snapshot, changed, redrawAfter, redrawFor, runs, waitRedraw, waitExact, setSlider,
+  sliderValue, numberValue, sameNumber, sliders, text, shot, download, query, plotSpecs, SCENARIOS, T_RUN,
 } from './helpers.mjs';
 
 let browser;
@@ -18,17 +19,35 @@ after(async () => {
 test('the page loads, draws every plot, and logs no console error or page error', { timeout: 2 * T_RUN }, async () => {
   const { page, context, log } = await openPage(browser);
   try {
+    const specs = await plotSpecs(page);
+    const names = specs.map((p) => p.name);
+    assert.ok(names.length >= 8, `the page publishes its plots (${names})`);
+    assert.deepEqual(names.slice(0, 2), ['x1', 'force'], 'X1 and the force come first');
     const snap = await snapshot(page);
-    assert.deepEqual(Object.keys(snap).sort(), [...PLOTS].sort(), 'canvas[data-plot] for every plot');
-    for (const name of PLOTS) {
-      const n = await page.locator(`[data-export-png="${name}"]`).count();
-      assert.equal(n, 1, `one export button for plot ${name}`);
+    assert.deepEqual(Object.keys(snap).sort(), [...names].sort(), 'canvas[data-plot] for every published plot');
+    for (const p of specs) {
+      const n = await page.locator(`[data-export-png="${p.name}"]`).count();
+      assert.equal(n, 1, `one export button for plot ${p.name}`);
+      assert.ok(p.title && p.yLabel, `${p.name}: title and y label`);
+      assert.ok(p.name === 'arm' || p.series.length > 0, `${p.name}: series`);
+      const views = await page.evaluate((name) => {
+        const sel = document.querySelector(`select[data-plot-view="${name}"]`);
+        return sel ? [...sel.options].map((o) => o.value) : [];
+      }, p.name);
+      assert.deepEqual(views, p.views.length > 1 ? p.views : [], `${p.name}: the view choice`);
     }
     for (const sel of ['#scenario', '#controller-kind', '#reset', '#torque-limit-enabled', '#wall-enabled',
-      '#export-csv', '#export-json', '#pin', '#unpin', '#error', '#messages', '#sim-ms', '#draw-ms']) {
+      '#export-csv', '#export-json', '#pin', '#unpin', '#error', '#messages', '#sim-ms', '#draw-ms', '#play', '#scrubber']) {
       assert.equal(await page.locator(sel).count(), 1, `element ${sel}`);
     }
     assert.ok((await runs(page)) >= 1, 'at least one finished redraw');
+    const lab = await page.evaluate(() => {
+      const l = window.__impedanceLab;
+      return { ready: l.ready, redraws: l.redraws, redrawsBy: l.redrawsBy, lastRedraw: l.lastRedraw };
+    });
+    assert.equal(lab.ready, true, 'ready');
+    assert.ok(lab.redraws >= lab.redrawsBy.run && lab.redrawsBy.run >= 1, `redraws counted: ${JSON.stringify(lab.redrawsBy)}`);
+    assert.equal(lab.lastRedraw.canvases.length, names.length, 'the exact run drew every canvas');
     assert.equal(await text(page, '#error'), '', 'no simulation error for the defaults');
     assert.equal(await page.locator('#messages > *').count(), 0, 'no message for a plain URL');
     assert.ok((await sliders(page)).length > 0, 'sliders input[type=range][data-param]');
@@ -139,7 +158,7 @@ test('a URL query sets the parameters', { timeout: 2 * T_RUN }, async () => {
   }
 });
 
-test('an unreachable start shows its error', { timeout: 2 * T_RUN }, async () => {
+test('an unreachable start shows its error, and the metrics say there is no run', { timeout: 2 * T_RUN }, async () => {
   const { page, context, log } = await openPage(browser, '?trajectory.start=[0.9,0.9]', { wait: false });
   try {
     await page.waitForFunction(() => {
@@ -148,6 +167,10 @@ test('an unreachable start shows its error', { timeout: 2 * T_RUN }, async () =>
     }, null, { timeout: T_RUN });
     const err = await text(page, '#error');
     assert.match(err, /unreachable/i, `#error says why: ${err}`);
+    const summary = await text(page, '#paper-summary');
+    assert.match(summary, /^Paper \(paper-1\): maximum tracking errors/, `the paper's summary without a run: ${summary}`);
+    assert.doesNotMatch(summary, /Paper: \./);
+    assert.match(await text(page, '#metrics tbody'), /No run yet/);
     assert.deepEqual(log.pageErrors, [], 'no page error (no panic)');
     await shot(page, 'error-unreachable');
   } finally {
@@ -155,19 +178,40 @@ test('an unreachable start shows its error', { timeout: 2 * T_RUN }, async () =>
   }
 });
 
+test("the paper's force notes appear in contact only", { timeout: 3 * T_RUN }, async () => {
+  for (const [s, contact] of [['paper-1', false], ['paper-2', false], ['paper-3', true], ['paper-4', true]]) {
+    const { page, context } = await openPage(browser, `?scenario=${s}`);
+    try {
+      const summary = await text(page, '#paper-summary');
+      const hint = await text(page, '[data-card="force"] .hint');
+      assert.equal(/desired force/.test(summary), contact, `${s}: the 5 N note in "${summary}"`);
+      assert.equal(/^Free space/.test(hint), !contact, `${s}: the force hint "${hint}"`);
+      if (contact) {
+        // The wall switched off in a contact scenario: free space again.
+        await redrawAfter(page, () => page.click('#wall-enabled'));
+        assert.doesNotMatch(await text(page, '#paper-summary'), /desired force/, `${s} without the wall`);
+        assert.match(await text(page, '[data-card="force"] .hint'), /^Free space/);
+      }
+    } finally {
+      await context.close();
+    }
+  }
+});
+
 test('a pinned run stays as a ghost', { timeout: 3 * T_RUN }, async () => {
   const { page, context } = await openPage(browser);
   try {
+    const names = (await plotSpecs(page)).map((p) => p.name);
     const a = await snapshot(page);
-    // Pinning may redraw (the ghost over the same run), counted as a run or not: let it finish.
-    const r0 = await runs(page);
-    await page.click('#pin');
-    await waitRedraw(page, r0, { timeout: 500 }).catch(() => {});
+    // Pinning redraws every canvas (the ghost over the same run) and counts as a redraw.
+    const pinned = await redrawFor(page, 'pin', () => page.click('#pin'));
+    assert.deepEqual([...pinned.canvases].sort(), [...names].sort(), 'pinning redraws every canvas');
     const before = await runs(page);
     const v = await setSlider(page, 'controller.gamma', 40);
     await waitRedraw(page, before);
     const withGhost = await snapshot(page);
     assert.ok(changed(a, withGhost).length > 0, 'the plots change');
+    assert.equal(await page.locator('#metrics thead th').count(), 4, 'a column for the pinned run');
     await shot(page, 'ghost');
 
     const plain = await openPage(browser, `?controller.gamma=${v}`);
@@ -180,12 +224,60 @@ test('a pinned run stays as a ghost', { timeout: 3 * T_RUN }, async () => {
     const ghostIn = changed(noGhost, withGhost).filter((n) => n !== 'arm');
     assert.ok(ghostIn.length > 0, 'the ghost is drawn: the plots differ from the same run without a pin');
 
-    // Unpinning redraws the same run without the ghost (not necessarily counted as a run).
-    await page.click('#unpin');
-    await waitChanged(page, withGhost).catch(() => {});
-    const unpinned = await snapshot(page);
-    assert.ok(changed(withGhost, unpinned).length > 0, 'unpin removes the ghost');
-    assert.deepEqual(changed(noGhost, unpinned).filter((n) => n !== 'arm'), [], 'unpinned = the run without a pin');
+    // Unpinning redraws the same run without the ghost, every canvas, counted as a redraw.
+    const unpinned = await redrawFor(page, 'unpin', () => page.click('#unpin'));
+    assert.deepEqual([...unpinned.canvases].sort(), [...names].sort(), 'unpinning redraws every canvas');
+    const after = await snapshot(page);
+    assert.ok(changed(withGhost, after).length > 0, 'unpin removes the ghost');
+    assert.deepEqual(changed(noGhost, after).filter((n) => n !== 'arm'), [], 'unpinned = the run without a pin');
+    assert.equal(await page.locator('#metrics thead th').count(), 3, 'no column for a pinned run');
+  } finally {
+    await context.close();
+  }
+});
+
+test('each plot view redraws its plot', { timeout: 3 * T_RUN }, async () => {
+  const { page, context } = await openPage(browser, '?scenario=paper-3');
+  try {
+    const specs = (await plotSpecs(page)).filter((p) => p.views.length > 1);
+    assert.ok(specs.some((p) => p.name === 'torque') && specs.some((p) => p.name === 'error'),
+      'torques and errors offer views');
+    for (const p of specs) {
+      const sel = `select[data-plot-view="${p.name}"]`;
+      assert.equal(await page.inputValue(sel), p.views[0], `${p.name}: the first view is the default`);
+      for (const v of [...p.views.slice(1), p.views[0]]) {
+        const before = (await snapshot(page))[p.name];
+        const last = await redrawFor(page, 'view', () => page.selectOption(sel, v));
+        assert.deepEqual(last.canvases, [p.name], `${p.name} → ${v}: only its canvas is redrawn`);
+        assert.notEqual((await snapshot(page))[p.name], before, `${p.name} → ${v}: the plot changes`);
+      }
+    }
+  } finally {
+    await context.close();
+  }
+});
+
+test("the arm's player scrubs and plays", { timeout: 2 * T_RUN }, async () => {
+  const { page, context } = await openPage(browser, '?scenario=paper-3');
+  try {
+    assert.equal(await text(page, '.arm-card .time'), 't = 5.000 s', 'the arm at the end of the run');
+    const arm0 = (await snapshot(page)).arm;
+    const last = await redrawFor(page, 'scrub', () => page.evaluate(() => {
+      const el = document.querySelector('#scrubber');
+      el.value = '200';
+      el.dispatchEvent(new Event('input', { bubbles: true }));
+    }));
+    assert.deepEqual(last.canvases, ['arm'], 'scrubbing redraws the arm only');
+    assert.equal(await text(page, '.arm-card .time'), 't = 0.200 s');
+    assert.notEqual((await snapshot(page)).arm, arm0, 'the arm moved');
+    await page.click('#play');
+    assert.match(await text(page, '#play'), /pause/);
+    await page.waitForFunction(() => {
+      const m = /t = ([0-9.]+) s/.exec(document.querySelector('.arm-card .time').textContent);
+      return m && Number(m[1]) > 0.3;
+    }, null, { timeout: 10_000 });
+    await page.click('#play');
+    assert.match(await text(page, '#play'), /play/);
   } finally {
     await context.close();
   }
@@ -199,13 +291,19 @@ test('CSV, JSON and PNG exports download files', { timeout: 3 * T_RUN }, async (
     const lines = csv.bytes.toString('utf8').trimEnd().split('\n');
     assert.match(lines[0], /^t,q1,q2,/, 'CSV header');
     assert.equal(lines.length, 1 + 5001, 'header + 5001 samples for 5 s');
+    // Every series a plot draws is a column of the CSV (the plots name columns, not strings).
+    const header = lines[0].split(',');
+    const specs = await plotSpecs(page);
+    for (const p of specs) {
+      for (const s of p.series) assert.ok(header.includes(s.column), `${p.name}: series ${s.column} in the CSV`);
+    }
 
     const json = await download(page, '#export-json');
     assert.match(json.name, /\.json$/);
     const obj = JSON.parse(json.bytes.toString('utf8'));
     assert.equal(typeof obj, 'object');
 
-    for (const name of PLOTS) {
+    for (const { name } of specs) {
       const png = await download(page, `[data-export-png="${name}"]`);
       assert.match(png.name, /\.png$/, `${name}: a .png file`);
       assert.deepEqual([...png.bytes.subarray(0, 8)], [137, 80, 78, 71, 13, 10, 26, 10], `${name}: PNG bytes`);

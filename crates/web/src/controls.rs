@@ -1,5 +1,7 @@
-//! The slider table and the editing of parameters by dotted path (pure logic, tested natively).
+//! The slider table (pure, tested natively): every slider of the page by dotted path (the
+//! core's [`impedance_core::params::path`] reads and writes them), its group, range and label.
 
+use impedance_core::params::path::split_index;
 use impedance_core::params::{spec, ParamSpec};
 use impedance_core::Params;
 use serde_json::Value;
@@ -120,8 +122,6 @@ pub static SLIDERS: &[Slider] = &[
 /// The default torque limit put in when the limit is switched on, N m.
 pub const DEFAULT_TORQUE_LIMIT: f64 = 100.0;
 
-pub use impedance_core::params::path::split_index;
-
 impl Slider {
     /// The core's description of the field (symbol, unit, validation range).
     pub fn spec(&self) -> Option<&'static ParamSpec> {
@@ -139,6 +139,23 @@ impl Slider {
             && self
                 .spec()
                 .is_some_and(|s| (s.get)(&Params::default()).1 == 2)
+    }
+
+    /// The per-axis sliders of a "both axes" slider (`impedance.mass` → `impedance.mass[0]`,
+    /// `impedance.mass[1]`); empty for any other.
+    pub fn per_axis(&self) -> impl Iterator<Item = &'static Slider> + '_ {
+        let base = self.path;
+        let both = self.is_both();
+        SLIDERS
+            .iter()
+            .filter(move |s| both && s.index().is_some() && split_index(s.path).0 == base)
+    }
+
+    /// Whether this slider is one axis of a pair that also has a "both axes" slider (it is then
+    /// shown under that one, in a disclosure).
+    pub fn is_axis_of_pair(&self) -> bool {
+        let base = split_index(self.path).0;
+        self.index().is_some() && SLIDERS.iter().any(|s| s.path == base && s.is_both())
     }
 
     /// A DOM id for the range input.
@@ -225,12 +242,6 @@ pub fn format_number(v: f64) -> String {
     s.strip_suffix(".0").map(str::to_string).unwrap_or(s)
 }
 
-/// Sets the field at a dotted path (with an optional `[i]`) to a JSON value and returns the
-/// validated parameters, or a message saying what is wrong. The input is never trusted.
-pub fn apply(p: &Params, path: &str, value: Value) -> Result<Params, String> {
-    impedance_core::params::path::set(p, path, value).map_err(|e| e.to_string())
-}
-
 /// Parses the text of a number box: a finite number, else a message.
 pub fn parse_number(text: &str) -> Result<f64, String> {
     let t = text.trim();
@@ -246,6 +257,7 @@ pub fn parse_number(text: &str) -> Result<f64, String> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use impedance_core::params::path::set;
     use impedance_core::Scenario;
 
     #[test]
@@ -269,29 +281,42 @@ mod tests {
             .find(|s| s.path == "impedance.stiffness")
             .unwrap();
         assert!(both.is_both());
-        let q = apply(&p, both.path, both.json_value(300.0)).unwrap();
+        let q = set(&p, both.path, both.json_value(300.0)).unwrap();
         assert_eq!(q.impedance.stiffness, [300.0, 300.0]);
         let one = SLIDERS
             .iter()
             .find(|s| s.path == "impedance.stiffness[1]")
             .unwrap();
         assert!(!one.is_both());
-        let r = apply(&q, one.path, one.json_value(50.0)).unwrap();
+        let r = set(&q, one.path, one.json_value(50.0)).unwrap();
         assert_eq!(r.impedance.stiffness, [300.0, 50.0]);
         assert!(one.label().contains("Kd (y axis)"));
         assert!(one.label().contains("N/m"));
     }
 
     #[test]
-    fn apply_rejects_bad_values() {
-        let p = Params::default();
-        assert!(apply(&p, "controller.gamma", Value::String("<b>".into())).is_err());
-        assert!(apply(&p, "controller.gamma", serde_json::json!(-1.0)).is_err());
-        assert!(apply(&p, "controller.nope", serde_json::json!(1.0)).is_err());
-        assert!(apply(&p, "controller", serde_json::json!(1.0)).is_err());
-        assert!(apply(&p, "impedance.stiffness[5]", serde_json::json!(1.0)).is_err());
-        let q = apply(&p, "controller.torque_limit", Value::Null).unwrap();
-        assert_eq!(q.controller.torque_limit, None);
+    fn the_pairs_have_their_axes_in_a_disclosure() {
+        let both: Vec<&Slider> = SLIDERS.iter().filter(|s| s.is_both()).collect();
+        assert_eq!(both.len(), 3, "M, B and K");
+        for b in both {
+            let axes: Vec<&str> = b.per_axis().map(|s| s.path).collect();
+            assert_eq!(
+                axes,
+                vec![format!("{}[0]", b.path), format!("{}[1]", b.path)]
+            );
+            assert!(!b.is_axis_of_pair());
+            assert!(b.per_axis().all(|s| s.is_axis_of_pair()));
+        }
+        let gamma = SLIDERS
+            .iter()
+            .find(|s| s.path == "controller.gamma")
+            .unwrap();
+        assert_eq!(gamma.per_axis().count(), 0);
+        assert!(!gamma.is_axis_of_pair());
+    }
+
+    #[test]
+    fn numbers_parse_and_format() {
         assert_eq!(parse_number(" 40 "), Ok(40.0));
         assert!(parse_number("1e999").is_err());
         assert!(parse_number("abc").is_err());

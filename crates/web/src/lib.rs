@@ -1,19 +1,38 @@
 //! # impedance-web
 //!
-//! The Impedance Lab dashboard: a Leptos (client-side rendered) page compiled to WebAssembly that
-//! runs [`impedance_core`] in the browser and draws with plotters-canvas.
+//! The Impedance Lab page: a Leptos (client-side rendered) page compiled to WebAssembly that
+//! runs [`impedance_core`] in the browser and draws with plotters-canvas. This file holds the
+//! wasm exports only.
 //!
-//! The UI lives in [`app`]; the pure logic it relies on is in plain modules with native tests:
-//! [`controls`] (the slider table, editing parameters by dotted path), [`query`] (the URL query),
-//! [`downsample`] (min/max per pixel column) and [`plots`] (what each plot shows).
+//! | module | its one job |
+//! |---|---|
+//! | [`state`] | the state, in one place (Leptos context): parameters, runs on screen, ghost, messages, playback, views |
+//! | [`scheduler`] | when to compute what: a pure state machine (newest input wins, preview then exact, stale answers dropped) |
+//! | [`runner`] | carries out the scheduler's commands: previews here, exact runs in the worker, answers into the state |
+//! | [`worker`] | the Web Worker client and its message protocol |
+//! | [`render`] | what to draw when (visible and dirty sets, one canvas per task) and the canvases' sizes |
+//! | [`plot`] | the plots as an enum and their drawing (charts, legend, axis grid, the arm) |
+//! | [`playback`] | the arm's animation |
+//! | [`export`] | CSV, JSON and PNG downloads |
+//! | [`components`] | the panels of the page |
+//! | [`telemetry`] | the test contract `window.__impedanceLab` |
+//! | [`controls`], [`query`], [`flat`] | the slider table, the URL query, runs as flat arrays (pure) |
+//! | [`app`] | the composition root |
 
 pub mod app;
+pub mod components;
 pub mod controls;
-pub mod downsample;
-pub mod fastcanvas;
+pub mod export;
 pub mod flat;
-pub mod plots;
+pub mod playback;
+pub mod plot;
 pub mod query;
+pub mod render;
+pub mod runner;
+pub mod scheduler;
+pub mod state;
+pub mod telemetry;
+pub mod worker;
 
 use wasm_bindgen::prelude::*;
 
@@ -39,7 +58,7 @@ pub fn simulate_csv(params_json: &str) -> Result<String, JsValue> {
 }
 
 /// Runs a simulation from a JSON parameter file and returns its samples as one flat array (31
-/// numbers per sample, CSV column order): what the page's Web Worker calls.
+/// numbers per sample, CSV column order): the worker's `run` request (see [`worker`]).
 ///
 /// # Errors
 /// The parameter or simulation error, described for the page (what, and when).
@@ -49,5 +68,5 @@ pub fn simulate_flat(params_json: &str) -> Result<Vec<f64>, JsValue> {
         .map_err(|e| JsValue::from_str(&format!("Invalid parameters: {e}")))?;
     impedance_core::simulate(&p)
         .map(|r| flat::flatten(&r))
-        .map_err(|e| JsValue::from_str(&app::describe(&e)))
+        .map_err(|e| JsValue::from_str(&state::describe(&e)))
 }

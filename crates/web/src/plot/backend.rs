@@ -1,4 +1,4 @@
-//! A plotters backend over [`CanvasBackend`] that measures text with the canvas's own
+//! The plotters backend of every canvas: a wrapper over [`CanvasBackend`] that measures text with the canvas's own
 //! `measureText`. plotters' web font code measures each label by adding a `<span>` to the page and
 //! reading its size, which forces a layout of the whole page per label (tens of ms per redraw).
 
@@ -12,15 +12,12 @@ use web_sys::{CanvasRenderingContext2d, HtmlCanvasElement};
 
 type Error = <CanvasBackend as DrawingBackend>::ErrorType;
 
-thread_local! {
-    /// The SVG path text of [`FastCanvas::draw_path`], reused between calls.
-    static PATH: std::cell::RefCell<String> = std::cell::RefCell::new(String::with_capacity(1 << 14));
-}
-
-/// [`CanvasBackend`] with fast text measurement.
+/// [`CanvasBackend`] with fast text measurement and one `Path2D` per line.
 pub struct FastCanvas {
     inner: CanvasBackend,
     context: CanvasRenderingContext2d,
+    /// The SVG path text of [`FastCanvas::draw_path`], reused between the lines of a canvas.
+    path: String,
 }
 
 impl FastCanvas {
@@ -32,7 +29,11 @@ impl FastCanvas {
             .dyn_into::<CanvasRenderingContext2d>()
             .ok()?;
         let inner = CanvasBackend::with_canvas_object(canvas)?;
-        Some(FastCanvas { inner, context })
+        Some(FastCanvas {
+            inner,
+            context,
+            path: String::with_capacity(1 << 14),
+        })
     }
 }
 
@@ -84,21 +85,21 @@ impl DrawingBackend for FastCanvas {
         if style.color().alpha == 0.0 {
             return Ok(());
         }
-        let svg = PATH.with(|buf| {
-            let mut buf = buf.borrow_mut();
-            buf.clear();
-            let mut last = None;
-            for (x, y) in path {
-                if last == Some((x, y)) {
-                    continue;
-                }
-                let cmd = if last.is_none() { 'M' } else { 'L' };
-                let _ = write!(buf, "{cmd}{x} {y}");
-                last = Some((x, y));
+        let buf = &mut self.path;
+        buf.clear();
+        let mut last = None;
+        for (x, y) in path {
+            if last == Some((x, y)) {
+                continue;
             }
-            (last.is_some()).then(|| web_sys::Path2d::new_with_path_string(&buf).ok())
-        });
-        let Some(Some(p2d)) = svg else {
+            let cmd = if last.is_none() { 'M' } else { 'L' };
+            let _ = write!(buf, "{cmd}{x} {y}");
+            last = Some((x, y));
+        }
+        if last.is_none() {
+            return Ok(());
+        }
+        let Ok(p2d) = web_sys::Path2d::new_with_path_string(buf.as_str()) else {
             return Ok(());
         };
         let c = style.color();

@@ -1,0 +1,31 @@
+//! The header: the title, one line on what to do, the last run's timings and whether the plots
+//! show a preview or the exact run.
+
+use leptos::prelude::*;
+
+use crate::state::use_lab;
+
+/// The page's header.
+#[component]
+pub fn Header() -> impl IntoView {
+    let lab = use_lab();
+    let exact = move || lab.shown.with(|s| s.as_ref().is_some_and(|s| s.exact));
+    view! {
+        <header class="top">
+            <div class="brand">
+                <h1>"Impedance Lab"</h1>
+                <p class="lede">
+                    "A two-link arm under the robust (47) and adaptive robust (57) impedance controllers. "
+                    "Move a slider: a quick preview (1 ms step) while you drag, the exact run when you let go."
+                </p>
+            </div>
+            <div class="status" aria-live="polite">
+                <span>"simulation "<b id="sim-ms">{move || format!("{:.1}", lab.timings.get().sim_ms)}</b>" ms"</span>
+                <span>"redraw "<b id="draw-ms">{move || format!("{:.1}", lab.timings.get().draw_ms)}</b>" ms"</span>
+                <span class=move || if exact() { "badge exact" } else { "badge preview" }>
+                    {move || if exact() { "exact run" } else { "preview" }}
+                </span>
+            </div>
+        </header>
+    }
+}

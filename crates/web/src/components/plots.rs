@@ -1,0 +1,45 @@
+//! A plot's card: its canvas, its hint, the choice of view (when the plot offers more than one)
+//! and its PNG export.
+
+use leptos::prelude::*;
+
+use crate::export;
+use crate::plot::PlotKind;
+use crate::render::{use_render, Reason, Scope};
+use crate::state::use_lab;
+
+/// The card of one chart.
+#[component]
+pub fn PlotCard(kind: PlotKind) -> impl IntoView {
+    let lab = use_lab();
+    let render = use_render();
+    let name = kind.name();
+    let views = kind.views();
+    let chooser = (views.len() > 1).then(|| {
+        let current = move || lab.views.with(|v| v.of(kind).name());
+        let pick = move |ev: leptos::ev::Event| {
+            if let Some(view) = kind.view_named(&event_target_value(&ev)) {
+                lab.views.update(|v| v.set(kind, view));
+                render.redraw(Reason::View, Scope::One(kind), None);
+            }
+        };
+        view! {
+            <select class="view" data-plot-view=name aria-label=format!("{}: view", kind.title())
+                prop:value=current on:change=pick>
+                {views.iter().map(|v| view! { <option value=v.name() title=v.description()>{v.label()}</option> }).collect_view()}
+            </select>
+        }
+    });
+    view! {
+        <section class="card plot-card" data-card=name>
+            <canvas data-plot=name aria-label=format!("plot {name}: {}", kind.title())></canvas>
+            <div class="plot-foot">
+                <p class="hint">{move || lab.params.with(|p| kind.hint(p))}</p>
+                <div class="tools">
+                    {chooser}
+                    <button data-export-png=name on:click=move |_| export::png(lab, render, kind)>"PNG"</button>
+                </div>
+            </div>
+        </section>
+    }
+}

@@ -1,0 +1,149 @@
+//! The slider panels: one per [`Group`], a slider with its exact-value box per parameter. A
+//! pair set for both axes at once (M, B, K) shows one slider, with the per-axis sliders one
+//! click away in a disclosure.
+
+use impedance_core::params::path;
+use leptos::prelude::*;
+use serde_json::Value;
+
+use crate::controls::{format_number, parse_number, Group, Slider, SLIDERS};
+use crate::runner::use_runner;
+use crate::state::use_lab;
+
+const TORQUE_LIMIT: &str = "controller.torque_limit";
+
+/// The switches some groups start with.
+#[component]
+fn Switch(group: Group) -> impl IntoView {
+    let lab = use_lab();
+    let runner = use_runner();
+    match group {
+        Group::Wall => Some(view! {
+            <div class="row check">
+                <input type="checkbox" id="wall-enabled" prop:checked=move || lab.params.with(|p| p.wall.enabled)
+                    on:change=move |ev| runner.set_path("wall.enabled", Value::Bool(event_target_checked(&ev)), ev.time_stamp(), true)/>
+                <label for="wall-enabled">"Wall present (vertical, one-sided, at x = x_w)"</label>
+            </div>
+        }.into_any()),
+        Group::Force => Some(view! {
+            <div class="row check">
+                <input type="checkbox" id="torque-limit-enabled"
+                    prop:checked=move || lab.params.with(|p| p.controller.torque_limit.is_some())
+                    on:change=move |ev| {
+                        let v = if event_target_checked(&ev) {
+                            serde_json::json!(lab.torque_memory.get_untracked())
+                        } else {
+                            Value::Null
+                        };
+                        runner.set_path(TORQUE_LIMIT, v, ev.time_stamp(), true);
+                    }/>
+                <label for="torque-limit-enabled">"Torque limit on (actuator saturation |τ_i| ≤ τ_max)"</label>
+            </div>
+        }.into_any()),
+        _ => None,
+    }
+}
+
+/// One group's panel.
+#[component]
+pub fn GroupPanel(group: Group) -> impl IntoView {
+    let lab = use_lab();
+    let rows = SLIDERS
+        .iter()
+        .filter(move |s| s.group == group && !s.is_axis_of_pair())
+        .map(|s| {
+            let axes: Vec<&'static Slider> = s.per_axis().collect();
+            let disclosure = (!axes.is_empty()).then(|| {
+                // Open at first when the axes differ (the both-axes slider shows x only).
+                let differ = lab.params.with_untracked(|p| {
+                    let v: Vec<Option<f64>> = axes.iter().map(|a| a.value(p)).collect();
+                    v.windows(2).any(|w| w[0] != w[1])
+                });
+                view! {
+                    <details class="axes" data-axes=s.path open=differ>
+                        <summary>"x and y separately"</summary>
+                        {axes.iter().map(|&a| view! { <SliderRow s=a/> }).collect_view()}
+                    </details>
+                }
+            });
+            view! { <SliderRow s=s/> {disclosure} }
+        })
+        .collect_view();
+    view! {
+        <section class="group">
+            <h2>{group.title()}</h2>
+            <Switch group=group/>
+            {rows}
+        </section>
+    }
+}
+
+/// One slider with its exact-value box and unit.
+#[component]
+fn SliderRow(s: &'static Slider) -> impl IntoView {
+    let lab = use_lab();
+    let runner = use_runner();
+    let label = s.label();
+    let id = s.id();
+    let number_id = format!("{id}-n");
+    let is_torque = s.path == TORQUE_LIMIT;
+    let shown = move || {
+        lab.params.with(|p| {
+            s.value(p)
+                .or_else(|| is_torque.then(|| lab.torque_memory.get()))
+        })
+    };
+    let number_ref = NodeRef::<leptos::html::Input>::new();
+    // Keeps the box in step with the parameters, unless it already says the same number (so
+    // typing "1." is not rewritten to "1").
+    Effect::new(move |_| {
+        let v = shown();
+        if let Some(el) = number_ref.get() {
+            if parse_number(&el.value()).ok() != v {
+                el.set_value(&v.map(format_number).unwrap_or_default());
+            }
+        }
+    });
+    let commit = move |v: f64, at: f64, released: bool| {
+        if is_torque {
+            lab.torque_memory.set(v);
+        }
+        runner.set_path(s.path, s.json_value(v), at, released);
+    };
+    let off = move || is_torque && lab.params.with(|p| p.controller.torque_limit.is_none());
+    view! {
+        <div class="slider" class:off=off>
+            <label for=id.clone()>{label.clone()}</label>
+            <div class="inputs">
+                <input type="range" id=id data-param=s.path aria-label=label.clone()
+                    min=s.min.to_string() max=s.max.to_string() step=s.step.to_string()
+                    prop:value=move || shown().map(format_number).unwrap_or_default()
+                    on:input=move |ev| {
+                        if let Ok(v) = parse_number(&event_target_value(&ev)) { commit(v, ev.time_stamp(), false) }
+                    }
+                    on:change=move |ev| {
+                        if let Ok(v) = parse_number(&event_target_value(&ev)) { commit(v, ev.time_stamp(), true) }
+                    }/>
+                <input type="number" id=number_id data-param-number=s.path node_ref=number_ref
+                    aria-label=format!("{label} (exact value)") step="any"
+                    on:input=move |ev| {
+                        // While typing, only a value the parameters accept is applied (silently).
+                        if let Ok(v) = parse_number(&event_target_value(&ev)) {
+                            let ok = lab.params.with_untracked(|p| path::set(p, s.path, s.json_value(v)).is_ok());
+                            if ok { commit(v, ev.time_stamp(), false) }
+                        }
+                    }
+                    on:change=move |ev| {
+                        match parse_number(&event_target_value(&ev)) {
+                            Ok(v) => commit(v, ev.time_stamp(), true),
+                            Err(m) => lab.say(format!("{}: {m}", s.path)),
+                        }
+                        // Show the value in force (a rejected one is replaced by it).
+                        let v = shown();
+                        if let Some(el) = number_ref.get() { el.set_value(&v.map(format_number).unwrap_or_default()); }
+                    }/>
+                <span class="unit">{s.unit()}</span>
+            </div>
+        </div>
+    }
+}

@@ -1,0 +1,237 @@
+//! Drawing a [`ChartSpec`] on a canvas with plotters, and the one axis-grid setup that the
+//! charts and the arm share.
+
+use plotters::coord::combinators::IntoLogRange;
+use plotters::coord::ranged1d::{
+    AsRangedCoord, DefaultFormatting, KeyPointHint, Ranged, ValueFormatter,
+};
+use plotters::coord::types::RangedCoordf64;
+use plotters::coord::Shift;
+use plotters::prelude::*;
+
+use impedance_core::palette::{self, Rgb};
+
+use super::backend::FastCanvas;
+use super::kind::Axis;
+use super::legend::{self, Entry, Place};
+use super::spec::{symlog_ticks, tick, y_range, ChartSpec};
+
+/// A drawing error as text.
+pub fn err<E: std::fmt::Debug>(e: E) -> String {
+    format!("{e:?}")
+}
+
+/// `k` CSS pixels in device pixels.
+pub fn px(k: f64, scale: f64) -> i32 {
+    (k * scale).round() as i32
+}
+
+/// A line width of `k` CSS pixels in device pixels, at least 1.
+pub fn width(k: f64, scale: f64) -> u32 {
+    (k * scale).max(1.0) as u32
+}
+
+/// A palette colour as plotters' colour.
+pub fn rgb(c: Rgb) -> RGBColor {
+    RGBColor(c.0, c.1, c.2)
+}
+
+/// The caption font.
+pub fn caption_font(scale: f64) -> (&'static str, f64) {
+    ("sans-serif", 17.0 * scale)
+}
+
+/// A white drawing area over a whole canvas.
+pub fn canvas_area(
+    canvas: web_sys::HtmlCanvasElement,
+) -> Result<DrawingArea<FastCanvas, Shift>, String> {
+    let root = FastCanvas::new(canvas)
+        .ok_or("no 2D context")?
+        .into_drawing_area();
+    root.fill(&WHITE).map_err(err)?;
+    Ok(root)
+}
+
+/// The axis descriptions and tick counts of a grid.
+pub struct GridText<'a> {
+    /// The x axis description.
+    pub x: &'a str,
+    /// The y axis description.
+    pub y: &'a str,
+    /// How many labels on each axis, at most.
+    pub labels: (usize, usize),
+    /// The y tick label text of a drawing coordinate.
+    pub y_tick: &'a dyn Fn(&f64) -> String,
+}
+
+/// The axis grid of every chart and of the arm: light lines at the labelled ticks only, tick
+/// text without float noise, the same fonts everywhere.
+pub fn grid<DB: DrawingBackend, Y>(
+    chart: &mut ChartContext<'_, DB, Cartesian2d<RangedCoordf64, Y>>,
+    text: &GridText<'_>,
+    scale: f64,
+) -> Result<(), String>
+where
+    Y: Ranged<ValueType = f64> + ValueFormatter<f64>,
+{
+    chart
+        .configure_mesh()
+        .x_desc(text.x)
+        .y_desc(text.y)
+        .label_style(("sans-serif", 13.0 * scale))
+        .axis_desc_style(("sans-serif", 14.0 * scale))
+        .light_line_style(TRANSPARENT)
+        .bold_line_style(rgb(palette::GRID))
+        .x_labels(text.labels.0)
+        .y_labels(text.labels.1)
+        .x_label_formatter(&|v| tick(*v))
+        .y_label_formatter(text.y_tick)
+        .draw()
+        .map_err(err)
+}
+
+/// Draws one chart on a canvas. `scale` is the device pixel ratio (fonts and lines grow with it).
+pub fn chart(
+    canvas: web_sys::HtmlCanvasElement,
+    spec: &ChartSpec,
+    scale: f64,
+) -> Result<(), String> {
+    let root = canvas_area(canvas)?;
+    let (lo, hi) = y_range(spec);
+    let (t0, t1) = spec.t_range;
+    let t1 = if t1 > t0 { t1 } else { t0 + 1.0 };
+    let mut builder = ChartBuilder::on(&root);
+    builder
+        .caption(&spec.title, caption_font(scale))
+        .margin(width(8.0, scale))
+        .x_label_area_size(width(40.0, scale))
+        .y_label_area_size(width(64.0, scale));
+    match spec.axis {
+        Axis::Linear => lines(&mut builder, spec, t0..t1, lo..hi, &|v| tick(*v), scale),
+        Axis::Log => lines(
+            &mut builder,
+            spec,
+            t0..t1,
+            (lo..hi).log_scale(),
+            &|v| tick(*v),
+            scale,
+        ),
+        Axis::SymLog(c) => {
+            let ticks = symlog_ticks(c, (lo, hi));
+            let a = spec.axis;
+            lines(
+                &mut builder,
+                spec,
+                t0..t1,
+                Ticked {
+                    range: (lo..hi).into(),
+                    ticks,
+                },
+                &|v| tick(a.inverse(*v)),
+                scale,
+            )
+        }
+    }?;
+    root.present().map_err(err)
+}
+
+/// A linear axis with its ticks given (the symmetric log's decades).
+struct Ticked {
+    range: RangedCoordf64,
+    ticks: Vec<f64>,
+}
+
+impl Ranged for Ticked {
+    type FormatOption = DefaultFormatting;
+    type ValueType = f64;
+
+    fn map(&self, value: &f64, limit: (i32, i32)) -> i32 {
+        self.range.map(value, limit)
+    }
+
+    fn key_points<H: KeyPointHint>(&self, hint: H) -> Vec<f64> {
+        if hint.weight().allow_light_points() {
+            Vec::new()
+        } else {
+            self.ticks.clone()
+        }
+    }
+
+    fn range(&self) -> std::ops::Range<f64> {
+        self.range.range()
+    }
+}
+
+/// The grid, the ghost lines, the run's lines (levels dashed) and the legend, on a y axis of
+/// any coordinate type.
+fn lines<DB: DrawingBackend, YR>(
+    builder: &mut ChartBuilder<'_, '_, DB>,
+    spec: &ChartSpec,
+    x: std::ops::Range<f64>,
+    y: YR,
+    y_tick: &dyn Fn(&f64) -> String,
+    scale: f64,
+) -> Result<(), String>
+where
+    YR: AsRangedCoord<Value = f64>,
+    YR::CoordDescType: Ranged<ValueType = f64> + ValueFormatter<f64>,
+{
+    let mut chart = builder.build_cartesian_2d(x, y).map_err(err)?;
+    let text = GridText {
+        x: "t (s)",
+        y: spec.y_label,
+        labels: (6, 6),
+        y_tick,
+    };
+    grid(&mut chart, &text, scale)?;
+    // A log axis cannot show zero or less: such points sit on its floor.
+    let floor = if spec.axis == Axis::Log {
+        chart.y_range().start
+    } else {
+        f64::NEG_INFINITY
+    };
+    let clamp = |pts: &[(f64, f64)]| -> Vec<(f64, f64)> {
+        pts.iter().map(|&(t, y)| (t, y.max(floor))).collect()
+    };
+    let mut entries: Vec<Entry<'_>> = Vec::new();
+    for l in &spec.ghost {
+        let style = rgb(l.color).mix(0.55).stroke_width(width(3.0, scale));
+        chart
+            .draw_series(LineSeries::new(clamp(&l.points), style))
+            .map_err(err)?;
+        if !l.label.is_empty() {
+            entries.push(Entry {
+                label: &l.label,
+                style,
+                dashed: false,
+            });
+        }
+    }
+    for l in &spec.lines {
+        let style = rgb(l.color).stroke_width(width(2.0, scale));
+        if l.dashed {
+            let dash = width(8.0, scale);
+            chart
+                .draw_series(DashedLineSeries::new(
+                    clamp(&l.points),
+                    dash,
+                    dash / 2,
+                    style,
+                ))
+                .map_err(err)?;
+        } else {
+            chart
+                .draw_series(LineSeries::new(clamp(&l.points), style))
+                .map_err(err)?;
+        }
+        if !l.label.is_empty() {
+            entries.push(Entry {
+                label: &l.label,
+                style,
+                dashed: l.dashed,
+            });
+        }
+    }
+    let area = chart.plotting_area().strip_coord_spec();
+    legend::draw(&area, &entries, Place::UpperRight, scale)
+}

@@ -1,0 +1,475 @@
+//! Every plot of the page, named once: its canvas name, title, y label, hint, the [`Column`]s it
+//! draws, its reference lines and the views it offers. The drawing code, the components and the
+//! end-to-end tests (through [`crate::telemetry`]) all read this table; nothing else names a plot.
+
+use impedance_core::palette::{self, Rgb};
+use impedance_core::params::ControllerKind;
+use impedance_core::record::Column;
+use impedance_core::{paper, Metrics, Params, Run};
+
+/// One plot of the page (the arm included: it is a canvas like the others).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub enum PlotKind {
+    /// X1 with Xd1, X~d1 and the wall.
+    X1,
+    /// The contact force with the desired force and the analytic steady state.
+    Force,
+    /// The arm to scale, animated over the run.
+    Arm,
+    /// X2 with Xd2.
+    X2,
+    /// The tracking errors, mm.
+    Error,
+    /// The joint torques.
+    Torque,
+    /// |S_q| per joint and V (34), log scale.
+    Sliding,
+    /// eta, fixed or estimated.
+    Eta,
+}
+
+/// The y axis of a view.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Axis {
+    /// Linear.
+    Linear,
+    /// Logarithmic (positive values only).
+    Log,
+    /// Symmetric log, `sign(y) log10(1 + |y| / c)`: linear within `c`, logarithmic beyond.
+    SymLog(f64),
+}
+
+/// What part of a run a plot shows, and on which y axis.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum View {
+    /// The whole run on the plot's own axis.
+    Full,
+    /// From `t` seconds on: the transient of the first milliseconds left out, so the rest is
+    /// readable.
+    After(f64),
+    /// The whole run on a symmetric log axis with this linear threshold.
+    SymLog(f64),
+}
+
+impl View {
+    /// The short name (`full`, `after`, `symlog`), as in `data-plot-view` options.
+    pub fn name(self) -> &'static str {
+        match self {
+            View::Full => "full",
+            View::After(_) => "after",
+            View::SymLog(_) => "symlog",
+        }
+    }
+
+    /// The menu text (short: it sits beside the PNG button).
+    pub fn label(self) -> String {
+        match self {
+            View::Full => "whole run".into(),
+            View::After(t) => format!("from {t} s"),
+            View::SymLog(_) => "symmetric log".into(),
+        }
+    }
+
+    /// What the view shows, for a tooltip.
+    pub fn description(self) -> String {
+        match self {
+            View::Full => "the whole run, linear scale".into(),
+            View::After(t) => {
+                format!("from t = {t} s: the transient of the first milliseconds left out")
+            }
+            View::SymLog(c) => {
+                format!("the whole run on a symmetric log scale (linear within ±{c})")
+            }
+        }
+    }
+}
+
+/// A series' legend text, fixed or depending on the controller.
+#[derive(Clone, Copy, Debug)]
+pub enum Label {
+    /// The same text for every run.
+    Fixed(&'static str),
+    /// One text for the robust controller (47), one for the adaptive one (57).
+    ByController {
+        /// With the robust controller.
+        robust: &'static str,
+        /// With the adaptive controller.
+        adaptive: &'static str,
+    },
+}
+
+impl Label {
+    /// The text for a run with these parameters.
+    pub fn text(self, p: &Params) -> &'static str {
+        match self {
+            Label::Fixed(t) => t,
+            Label::ByController { robust, adaptive } => match p.controller.kind {
+                ControllerKind::Robust => robust,
+                ControllerKind::Adaptive => adaptive,
+            },
+        }
+    }
+}
+
+/// One drawn series: a recorded column, scaled (`factor`) and optionally as its magnitude.
+#[derive(Clone, Copy, Debug)]
+pub struct Series {
+    /// The column.
+    pub column: Column,
+    /// Legend text.
+    pub label: Label,
+    /// Multiplies the value (1e3: metres to millimetres).
+    pub factor: f64,
+    /// Draws `|value|` (for a log axis).
+    pub abs: bool,
+}
+
+impl Series {
+    /// The value drawn for one sample.
+    pub fn value(&self, s: &impedance_core::Sample) -> f64 {
+        let v = s.get(self.column) * self.factor;
+        if self.abs {
+            v.abs()
+        } else {
+            v
+        }
+    }
+
+    /// Its colour ([`palette::column`]).
+    pub fn color(&self) -> Rgb {
+        palette::column(self.column)
+    }
+}
+
+const fn col(column: Column, label: &'static str) -> Series {
+    Series {
+        column,
+        label: Label::Fixed(label),
+        factor: 1.0,
+        abs: false,
+    }
+}
+
+/// A horizontal reference line of a plot (the wall, a desired or analytic value, a limit).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Level {
+    /// Legend text (empty: no legend entry).
+    pub label: String,
+    /// Colour.
+    pub color: Rgb,
+    /// The value, in the plot's units.
+    pub value: f64,
+}
+
+/// The fixed facts of one plot.
+struct Info {
+    name: &'static str,
+    title: &'static str,
+    y_label: &'static str,
+    hint: &'static str,
+    series: &'static [Series],
+    axis: Axis,
+    views: &'static [View],
+}
+
+const MM: f64 = 1e3;
+
+/// The table, in the order of [`PlotKind`]'s variants.
+const INFOS: [Info; 8] = {
+    use Column::*;
+    [
+        // PlotKind::X1
+    Info {
+            name: "x1",
+            title: "X1: end-effector x, desired and modified",
+            y_label: "x (m)",
+            hint: "X1 follows X~d1 = Xd1 − y: in contact the impedance filter moves the target back so the force stays bounded.",
+            series: &[
+                col(X1, "X1 measured"),
+                col(Xd1, "Xd1 desired"),
+                col(Xt1, "X~d1 modified (15)"),
+            ],
+            axis: Axis::Linear,
+            views: &[View::Full],
+        },
+        // PlotKind::Force
+    Info {
+            name: "force",
+            title: "Contact force Fe1",
+            y_label: "Fe1 (N)",
+            hint: "Against the wall the force settles at Kd·k_w·(cx − x_w)/(Kd + k_w) (MODEL.md §4), not at the paper's 5 N; F_ref adds force tracking.",
+            series: &[col(Fe1, "Fe1 simulated")],
+            axis: Axis::Linear,
+            views: &[View::Full, View::After(0.5)],
+        },
+        // PlotKind::Arm
+    Info {
+            name: "arm",
+            title: "The arm to scale",
+            y_label: "y (m)",
+            hint: "The links at time t, the end-effector path so far and the desired path; play or scrub through the run.",
+            series: &[],
+            axis: Axis::Linear,
+            views: &[View::Full],
+        },
+        // PlotKind::X2
+    Info {
+            name: "x2",
+            title: "X2: end-effector y and desired",
+            y_label: "y (m)",
+            hint: "Free axis: X2 should lock onto Xd2 within about half a second.",
+            series: &[col(X2, "X2 measured"), col(Xd2, "Xd2 desired")],
+            axis: Axis::Linear,
+            views: &[View::Full],
+        },
+        // PlotKind::Error
+    Info {
+            name: "error",
+            title: "Tracking errors e = X~d − X",
+            y_label: "e (mm)",
+            hint: "e = X~d − X in millimetres: the start error, then convergence. Raise α or γ to shrink it; push them too far and it breaks.",
+            series: &[
+                Series {
+                    factor: MM,
+                    ..col(E1, "e1 = X~d1 − X1")
+                },
+                Series {
+                    factor: MM,
+                    ..col(E2, "e2 = X~d2 − X2")
+                },
+            ],
+            axis: Axis::Linear,
+            views: &[View::Full, View::After(0.5), View::SymLog(0.01)],
+        },
+        // PlotKind::Torque
+    Info {
+            name: "torque",
+            title: "Joint torques τ applied",
+            y_label: "τ (N m)",
+            hint: "Torques at the joints after any saturation: the paper's gains ask for over 1000 N m in the first milliseconds.",
+            series: &[col(Tau1, "τ1 joint 1"), col(Tau2, "τ2 joint 2")],
+            axis: Axis::Linear,
+            views: &[View::SymLog(1.0), View::Full, View::After(0.1)],
+        },
+        // PlotKind::Sliding
+    Info {
+            name: "sliding",
+            title: "Sliding variable |S_q| and Lyapunov V (34), log scale",
+            y_label: "|S_q| (rad/s), V (J)",
+            hint: "The sliding variable S_q and the Lyapunov function V (34) should fall by orders of magnitude.",
+            series: &[
+                Series {
+                    abs: true,
+                    ..col(S1, "|S_q1| (rad/s)")
+                },
+                Series {
+                    abs: true,
+                    ..col(S2, "|S_q2| (rad/s)")
+                },
+                col(V, "V = ½ S_qᵀ M̂ S_q (J)"),
+            ],
+            axis: Axis::Log,
+            views: &[View::Full],
+        },
+        // PlotKind::Eta
+    Info {
+            name: "eta",
+            title: "Uncertainty bound η",
+            y_label: "η (N m)",
+            hint: "η bounds the unstructured uncertainty: fixed for the robust controller, estimated online by the adaptive one.",
+            series: &[Series {
+                label: Label::ByController {
+                    robust: "η (fixed, robust)",
+                    adaptive: "η̂ = W1ᵀ φ̂ (adaptive)",
+                },
+                ..col(Eta, "η")
+            }],
+            axis: Axis::Linear,
+            views: &[View::Full],
+        },
+    ]
+};
+
+fn info(kind: PlotKind) -> &'static Info {
+    &INFOS[kind as usize]
+}
+
+impl PlotKind {
+    /// Every plot, in the page's order (X1 and the force first: they are what a slider moves).
+    pub const ALL: [PlotKind; 8] = [
+        PlotKind::X1,
+        PlotKind::Force,
+        PlotKind::Arm,
+        PlotKind::X2,
+        PlotKind::Error,
+        PlotKind::Torque,
+        PlotKind::Sliding,
+        PlotKind::Eta,
+    ];
+
+    /// The canvas name, as in `canvas[data-plot="NAME"]`.
+    pub fn name(self) -> &'static str {
+        info(self).name
+    }
+
+    /// The plot of a canvas name.
+    pub fn from_name(name: &str) -> Option<PlotKind> {
+        PlotKind::ALL.into_iter().find(|k| k.name() == name)
+    }
+
+    /// The caption drawn above the plot.
+    pub fn title(self) -> &'static str {
+        info(self).title
+    }
+
+    /// The y axis label, with its unit.
+    pub fn y_label(self) -> &'static str {
+        info(self).y_label
+    }
+
+    /// The series drawn from the run (empty for the arm, which draws the run's geometry).
+    pub fn series(self) -> &'static [Series] {
+        info(self).series
+    }
+
+    /// The plot's own y axis.
+    pub fn axis(self) -> Axis {
+        info(self).axis
+    }
+
+    /// The views offered (the first is the default); one view means no choice.
+    pub fn views(self) -> &'static [View] {
+        info(self).views
+    }
+
+    /// The default view.
+    pub fn default_view(self) -> View {
+        self.views().first().copied().unwrap_or(View::Full)
+    }
+
+    /// The view of a short name ([`View::name`]), if this plot offers it.
+    pub fn view_named(self, name: &str) -> Option<View> {
+        self.views().iter().copied().find(|v| v.name() == name)
+    }
+
+    /// The text under the plot, for a run with these parameters.
+    pub fn hint(self, p: &Params) -> &'static str {
+        match self {
+            PlotKind::Force if !p.wall.enabled => {
+                "Free space: no wall, so no contact force (Fe1 = 0). Switch the wall on under Environment, or pick paper-3 or paper-4."
+            }
+            _ => info(self).hint,
+        }
+    }
+
+    /// The horizontal reference lines of this plot for a run.
+    pub fn levels(self, run: &Run, metrics: &Metrics) -> Vec<Level> {
+        let p = &run.params;
+        let mut out = Vec::new();
+        match self {
+            PlotKind::X1 if p.wall.enabled => out.push(Level {
+                label: format!("wall x_w = {} m", p.wall.position),
+                color: palette::LIMIT,
+                value: p.wall.position,
+            }),
+            PlotKind::Force => {
+                if let Some(f) = desired_force(p) {
+                    out.push(Level {
+                        label: format!("desired {f} N"),
+                        color: palette::DESIRED,
+                        value: f,
+                    });
+                }
+                if let Some(f) = metrics.force_steady_analytic_n {
+                    out.push(Level {
+                        label: format!("analytic steady state {f:.3} N"),
+                        color: palette::ANALYTIC,
+                        value: f,
+                    });
+                }
+            }
+            PlotKind::Torque => {
+                if let Some(l) = p.controller.torque_limit {
+                    out.push(Level {
+                        label: format!("±τ_max = {l} N m"),
+                        color: palette::LIMIT,
+                        value: l,
+                    });
+                    out.push(Level {
+                        label: String::new(),
+                        color: palette::LIMIT,
+                        value: -l,
+                    });
+                }
+            }
+            _ => {}
+        }
+        out
+    }
+}
+
+/// The desired force shown on the force plot: the force reference when one is set, else the
+/// paper's desired force for the contact scenarios (5 N) when the wall is there.
+pub fn desired_force(p: &Params) -> Option<f64> {
+    if p.impedance.force_reference != 0.0 {
+        Some(p.impedance.force_reference)
+    } else if p.wall.enabled {
+        paper::reported(p.scenario).desired_force_n
+    } else {
+        None
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use impedance_core::Scenario;
+
+    #[test]
+    fn names_are_unique_and_round_trip() {
+        for k in PlotKind::ALL {
+            assert_eq!(PlotKind::from_name(k.name()), Some(k));
+            assert!(!k.title().is_empty() && !k.y_label().is_empty());
+            assert!(!k.views().is_empty());
+            for v in k.views() {
+                assert_eq!(k.view_named(v.name()), Some(*v));
+            }
+        }
+        let mut names: Vec<_> = PlotKind::ALL.iter().map(|k| k.name()).collect();
+        names.sort_unstable();
+        names.dedup();
+        assert_eq!(names.len(), PlotKind::ALL.len());
+        assert_eq!(PlotKind::from_name("nope"), None);
+    }
+
+    #[test]
+    fn the_first_two_plots_are_x1_and_the_force() {
+        assert_eq!(&PlotKind::ALL[..2], &[PlotKind::X1, PlotKind::Force]);
+    }
+
+    #[test]
+    fn force_note_and_desired_force_follow_the_wall() {
+        let free = Params::preset(Scenario::Paper1);
+        let wall = Params::preset(Scenario::Paper3);
+        assert!(PlotKind::Force.hint(&free).starts_with("Free space"));
+        assert!(PlotKind::Force.hint(&wall).contains("5 N"));
+        assert_eq!(desired_force(&free), None);
+        assert_eq!(desired_force(&wall), Some(5.0));
+        let mut off = wall.clone();
+        off.wall.enabled = false;
+        assert_eq!(desired_force(&off), None);
+    }
+
+    #[test]
+    fn eta_label_follows_the_controller() {
+        let s = PlotKind::Eta.series()[0];
+        assert!(s
+            .label
+            .text(&Params::preset(Scenario::Paper1))
+            .contains("robust"));
+        assert!(s
+            .label
+            .text(&Params::preset(Scenario::Paper2))
+            .contains("adaptive"));
+    }
+}

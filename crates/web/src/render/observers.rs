@@ -1,0 +1,92 @@
+//! The browser's observers of the canvases: which are on screen (an `IntersectionObserver`, with
+//! a margin of half a screen) and what size each has (a `ResizeObserver`: reading
+//! `clientWidth` while drawing would force a layout of the page). They report to the renderer
+//! by plot; they decide nothing.
+
+use wasm_bindgen::closure::Closure;
+use wasm_bindgen::JsCast;
+
+use crate::plot::PlotKind;
+
+/// The callback of an observer (its entries).
+type Callback = Closure<dyn FnMut(js_sys::Array)>;
+
+/// The observers and their callbacks, kept alive together.
+pub struct Observers {
+    _visibility: Option<(web_sys::IntersectionObserver, Callback)>,
+    _sizes: Option<(web_sys::ResizeObserver, Callback)>,
+}
+
+/// The canvas of a plot.
+pub fn canvas(kind: PlotKind) -> Option<web_sys::HtmlCanvasElement> {
+    let doc = web_sys::window()?.document()?;
+    let el = doc
+        .query_selector(&format!("canvas[data-plot=\"{}\"]", kind.name()))
+        .ok()??;
+    el.dyn_into::<web_sys::HtmlCanvasElement>().ok()
+}
+
+fn plot_of(target: &web_sys::Element) -> Option<PlotKind> {
+    PlotKind::from_name(&target.get_attribute("data-plot")?)
+}
+
+fn each_canvas(mut f: impl FnMut(&web_sys::Element)) {
+    for kind in PlotKind::ALL {
+        if let Some(c) = canvas(kind) {
+            f(&c);
+        }
+    }
+}
+
+impl Observers {
+    /// Starts observing every plot's canvas. `on_visible(changes)` receives `(plot, on screen)`
+    /// pairs; `on_resize(changes)` receives `(plot, css width, css height)`. Either observer is
+    /// missing when the browser has none (the renderer then treats every canvas as on screen
+    /// and reads sizes from the element).
+    pub fn start(
+        mut on_visible: impl FnMut(Vec<(PlotKind, bool)>) + 'static,
+        mut on_resize: impl FnMut(Vec<(PlotKind, f64, f64)>) + 'static,
+    ) -> Observers {
+        let visibility = {
+            let cb = Callback::new(move |entries: js_sys::Array| {
+                let changes = entries
+                    .iter()
+                    .filter_map(|e| e.dyn_into::<web_sys::IntersectionObserverEntry>().ok())
+                    .filter_map(|e| Some((plot_of(&e.target())?, e.is_intersecting())))
+                    .collect();
+                on_visible(changes);
+            });
+            let opts = web_sys::IntersectionObserverInit::new();
+            opts.set_root_margin("50% 0px 50% 0px");
+            web_sys::IntersectionObserver::new_with_options(cb.as_ref().unchecked_ref(), &opts)
+                .ok()
+                .map(|obs| {
+                    each_canvas(|c| obs.observe(c));
+                    (obs, cb)
+                })
+        };
+        let sizes = {
+            let cb = Callback::new(move |entries: js_sys::Array| {
+                let changes = entries
+                    .iter()
+                    .filter_map(|e| e.dyn_into::<web_sys::ResizeObserverEntry>().ok())
+                    .filter_map(|e| {
+                        let r = e.content_rect();
+                        Some((plot_of(&e.target())?, r.width(), r.height()))
+                    })
+                    .collect();
+                on_resize(changes);
+            });
+            web_sys::ResizeObserver::new(cb.as_ref().unchecked_ref())
+                .ok()
+                .map(|obs| {
+                    each_canvas(|c| obs.observe(c));
+                    (obs, cb)
+                })
+        };
+        Observers {
+            _visibility: visibility,
+            _sizes: sizes,
+        }
+    }
+}

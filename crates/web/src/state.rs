@@ -1,0 +1,304 @@
+//! The page's state, in one place: the [`Lab`], given to every component through Leptos context
+//! ([`Lab::provide`], [`use_lab`]) and to the runner and the renderer as a copy of its handles.
+//!
+//! Each fact is stored once. The parameters in force are [`Lab::params`] (the scheduler keeps
+//! only their generation); the run on screen is [`Lab::shown`], with whether it is exact and its
+//! metrics (the number of samples, the time under the scrubber and the export's run are read from
+//! it, never copied). Runs are behind an [`Rc`]: a draw clones the `Rc` out of the signal and
+//! holds no borrow of the state while it draws.
+
+use std::rc::Rc;
+
+use impedance_core::{Metrics, Params, Run, SimError};
+use leptos::prelude::*;
+
+use crate::controls::DEFAULT_TORQUE_LIMIT;
+use crate::plot::{PlotKind, View};
+
+/// The step of the coarse preview run while a control moves, s.
+pub const PREVIEW_DT: f64 = 1e-3;
+
+/// How many messages the page keeps (the oldest go first).
+const MAX_MESSAGES: usize = 8;
+
+/// A run with what the page shows of it.
+#[derive(Clone, Debug)]
+pub struct Shown {
+    /// The run.
+    pub run: Rc<Run>,
+    /// Its metrics.
+    pub metrics: Rc<Metrics>,
+    /// It is the exact run of its parameters (the scenario's step), not a preview.
+    pub exact: bool,
+}
+
+impl Shown {
+    /// A run and its metrics.
+    pub fn new(run: Run, exact: bool) -> Shown {
+        let metrics = Rc::new(Metrics::of(&run));
+        Shown {
+            run: Rc::new(run),
+            metrics,
+            exact,
+        }
+    }
+}
+
+/// How long the last finished run took to simulate and to draw, ms.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Timings {
+    /// Simulation, ms.
+    pub sim_ms: f64,
+    /// Drawing, ms.
+    pub draw_ms: f64,
+}
+
+/// The arm's animation.
+#[derive(Clone, Copy)]
+pub struct Playback {
+    /// The sample under the scrubber.
+    pub index: RwSignal<usize>,
+    /// Playing.
+    pub playing: RwSignal<bool>,
+    /// Simulated seconds per second of play.
+    pub speed: RwSignal<f64>,
+}
+
+/// The view each plot shows (its default until the user picks another).
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Views(Vec<(PlotKind, View)>);
+
+impl Views {
+    /// The view of a plot.
+    pub fn of(&self, kind: PlotKind) -> View {
+        self.0
+            .iter()
+            .find(|(k, _)| *k == kind)
+            .map_or(kind.default_view(), |(_, v)| *v)
+    }
+
+    /// Picks the view of a plot.
+    pub fn set(&mut self, kind: PlotKind, view: View) {
+        self.0.retain(|(k, _)| *k != kind);
+        self.0.push((kind, view));
+    }
+}
+
+/// The page's reactive state. `Copy`: every field is a handle into Leptos' arena.
+#[derive(Clone, Copy)]
+pub struct Lab {
+    /// The parameters in force: what the controls show and what the next run computes.
+    pub params: RwSignal<Params>,
+    /// The run on screen (the last good one when a run failed); `None` before the first.
+    pub shown: RwSignal<Option<Shown>, LocalStorage>,
+    /// The pinned run, drawn as a grey ghost under the current one.
+    pub ghost: RwSignal<Option<Shown>, LocalStorage>,
+    /// The last run's error, for the error line (`None`: it succeeded).
+    pub error: RwSignal<Option<String>>,
+    /// Messages about rejected input (URL values, typed numbers), newest last.
+    pub messages: RwSignal<Vec<String>>,
+    /// The last finished run's timings.
+    pub timings: RwSignal<Timings>,
+    /// The arm's animation.
+    pub playback: Playback,
+    /// The torque limit restored when the limit is switched back on, N m.
+    pub torque_memory: RwSignal<f64>,
+    /// Each plot's view.
+    pub views: RwSignal<Views>,
+}
+
+/// The page's state from the context (every component runs under [`Lab::provide`]).
+pub fn use_lab() -> Lab {
+    expect_context::<Lab>()
+}
+
+impl Lab {
+    /// The state of a page opened with these parameters and messages (from the URL).
+    pub fn new(params: Params, messages: Vec<String>) -> Lab {
+        let torque = params
+            .controller
+            .torque_limit
+            .unwrap_or(DEFAULT_TORQUE_LIMIT);
+        Lab {
+            params: RwSignal::new(params),
+            shown: RwSignal::new_local(None),
+            ghost: RwSignal::new_local(None),
+            error: RwSignal::new(None),
+            messages: RwSignal::new(messages),
+            timings: RwSignal::new(Timings::default()),
+            playback: Playback {
+                index: RwSignal::new(0),
+                playing: RwSignal::new(false),
+                speed: RwSignal::new(0.5),
+            },
+            torque_memory: RwSignal::new(torque),
+            views: RwSignal::new(Views::default()),
+        }
+    }
+
+    /// Gives this state to the components below the current owner.
+    pub fn provide(self) {
+        provide_context(self);
+    }
+
+    /// Adds a message (a repeat of the last one is dropped; the oldest go beyond eight).
+    pub fn say(&self, m: String) {
+        self.messages.update(|v| {
+            if v.last() != Some(&m) {
+                v.push(m);
+            }
+            if v.len() > MAX_MESSAGES {
+                let extra = v.len() - MAX_MESSAGES;
+                v.drain(..extra);
+            }
+        });
+    }
+
+    /// Puts a finished run on screen (its error line cleared). The scrubber stays where it is
+    /// while playing within the run, else goes to the end.
+    pub fn show_run(&self, run: Run, exact: bool) {
+        let n = run.samples.len();
+        self.shown.set(Some(Shown::new(run, exact)));
+        let pb = self.playback;
+        if !pb.playing.get_untracked() || pb.index.get_untracked() >= n {
+            pb.index.set(n.saturating_sub(1));
+        }
+        if self.error.with_untracked(Option::is_some) {
+            self.error.set(None);
+        }
+    }
+
+    /// Shows a run's error (`text`, from [`describe`]); the last good run stays on screen.
+    pub fn show_error(&self, text: &str, exact: bool) {
+        let has_run = self.shown.with_untracked(Option::is_some);
+        self.error.set(Some(error_line(text, exact, has_run)));
+    }
+
+    /// The run on screen (a clone of its handle: no borrow is held).
+    pub fn shown_now(&self) -> Option<Shown> {
+        self.shown.with_untracked(Clone::clone)
+    }
+
+    /// The pinned run.
+    pub fn ghost_now(&self) -> Option<Rc<Run>> {
+        self.ghost
+            .with_untracked(|g| g.as_ref().map(|g| g.run.clone()))
+    }
+
+    /// The exact run of the parameters in force, when it is the one on screen.
+    pub fn exact_run(&self) -> Option<Rc<Run>> {
+        let shown = self.shown_now()?;
+        let same = self.params.with_untracked(|p| *p == shown.run.params);
+        (shown.exact && same).then_some(shown.run)
+    }
+
+    /// Pins the run on screen as the ghost.
+    pub fn pin(&self) {
+        self.ghost.set(self.shown_now());
+    }
+
+    /// Removes the ghost.
+    pub fn unpin(&self) {
+        self.ghost.set(None);
+    }
+
+    /// The number of samples of the run on screen (tracked).
+    pub fn samples(&self) -> usize {
+        self.shown
+            .with(|s| s.as_ref().map_or(0, |s| s.run.samples.len()))
+    }
+
+    /// The time of the sample under the scrubber, s (tracked).
+    pub fn time_now(&self) -> f64 {
+        let i = self.playback.index.get();
+        self.shown.with(|s| {
+            s.as_ref()
+                .and_then(|s| {
+                    let n = s.run.samples.len();
+                    s.run.samples.get(i.min(n.saturating_sub(1)))
+                })
+                .map_or(0.0, |x| x.t)
+        })
+    }
+}
+
+/// The coarse preview of a run: the step raised to [`PREVIEW_DT`], samples kept as far apart as
+/// the exact run's (at least one step).
+pub fn preview_of(p: &Params) -> Params {
+    let mut c = p.clone();
+    if p.sim.dt < PREVIEW_DT {
+        let rec = p.sim.dt * f64::from(p.sim.record_every);
+        c.sim.dt = PREVIEW_DT;
+        c.sim.record_every = ((rec / PREVIEW_DT).round() as u32).max(1);
+    }
+    c
+}
+
+/// What went wrong in a run, and when, for the page's error line.
+pub fn describe(e: &SimError) -> String {
+    let what = match e {
+        SimError::Unreachable { .. } => "Unreachable start",
+        SimError::Singular { .. } => "Singular pose",
+        SimError::Diverged { .. } => "Divergence",
+        SimError::Params(_) => "Invalid parameters",
+        SimError::Cancelled { .. } => "Cancelled",
+    };
+    format!("{what}: {e}")
+}
+
+/// The error line: the error, whether it came from a preview, and what the plots show.
+pub fn error_line(text: &str, exact: bool, has_run: bool) -> String {
+    let note = if exact {
+        String::new()
+    } else {
+        format!(
+            " (in the {} ms preview; the exact run follows)",
+            PREVIEW_DT * 1e3
+        )
+    };
+    let tail = if has_run {
+        " The plots show the last good run."
+    } else {
+        " There is no earlier good run to show: change a parameter or reset to the paper's values."
+    };
+    format!("{text}{note}.{tail}")
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use impedance_core::Scenario;
+
+    #[test]
+    fn the_preview_keeps_the_recording_interval() {
+        let p = Params::preset(Scenario::Paper1);
+        let c = preview_of(&p);
+        assert_eq!(c.sim.dt, PREVIEW_DT);
+        let rec = |q: &Params| q.sim.dt * f64::from(q.sim.record_every);
+        assert!((rec(&c) - rec(&p)).abs() < 1e-12);
+        let mut coarse = p.clone();
+        coarse.sim.dt = 2e-3;
+        assert_eq!(
+            preview_of(&coarse),
+            coarse,
+            "already coarse: the preview is exact"
+        );
+    }
+
+    #[test]
+    fn the_error_line_says_what_the_plots_show() {
+        assert!(error_line("Divergence: x", false, true).contains("preview"));
+        assert!(error_line("Divergence: x", true, true).ends_with("the last good run."));
+        assert!(error_line("Unreachable start: y", true, false).contains("no earlier good run"));
+    }
+
+    #[test]
+    fn views_default_per_plot() {
+        let mut v = Views::default();
+        assert_eq!(v.of(PlotKind::Torque), PlotKind::Torque.default_view());
+        v.set(PlotKind::Torque, View::Full);
+        v.set(PlotKind::Torque, View::After(0.1));
+        assert_eq!(v.of(PlotKind::Torque), View::After(0.1));
+        assert_eq!(v.of(PlotKind::X1), View::Full);
+    }
+}

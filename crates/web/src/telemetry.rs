@@ -1,0 +1,182 @@
+//! The test contract: what the page publishes for the end-to-end tests (`tests/e2e`) and the
+//! measuring tools (`web/tools`), in one object, `window.__impedanceLab`, and two attributes of
+//! `<body>`. Nothing else in the page is read by them, apart from the DOM the user sees (ids,
+//! `data-param`, `data-plot`, ...).
+//!
+//! | field | type | meaning |
+//! |---|---|---|
+//! | `plots` | array | every plot of [`PlotKind::ALL`], in page order: `{ name, title, yLabel, series: [{ column, label }], views: [name] }` (`column` is a CSV header name; `views` as in the plot's `select[data-plot-view]`) |
+//! | `ready` | bool | the first run (or its error) is on screen; also `body[data-ready="1"]` |
+//! | `runs` | number | runs finished and drawn (previews and exact runs, errors included); also `body[data-runs]` |
+//! | `exact` | bool | the last finished run was the exact one (the scenario's step), not a preview |
+//! | `redraws` | number | every finished redraw of the canvases, whatever its cause; also `body[data-redraws]` |
+//! | `redrawsBy` | object | the same, per cause: `run`, `pin`, `unpin`, `view`, `resize`, `scroll`, `scrub`, `export` |
+//! | `lastRedraw` | object | the last finished redraw: `{ reason, canvases: [name], ms }` |
+//! | `lastSimMs`, `lastDrawMs` | number | the last finished run's simulation and drawing time, ms |
+//! | `plotMs` | object | each canvas's last drawing time, ms, by plot name (updated with every redraw) |
+//! | `latencies` | number[] | per preview: ms from the input event to the preview drawn on screen |
+//! | `refineMs` | number[] | per exact run: its simulation plus drawing time, ms |
+//! | `idle()` | function → bool | nothing queued, armed, computing or left to draw: the page shows the final run of its parameters |
+//! | `shownParam(path)` | function → string or null | the value (JSON text) at a dotted path of the parameters of the run on screen; `null` before a run or for an unknown path |
+//!
+//! A redraw counts once when its last canvas is drawn: an exact run draws the on-screen canvases
+//! at once and the others one per task; pinning and unpinning redraw every canvas.
+
+use impedance_core::params::path;
+use impedance_core::Params;
+use wasm_bindgen::closure::Closure;
+use wasm_bindgen::{JsCast, JsValue};
+
+use crate::plot::PlotKind;
+use crate::render::Reason;
+use crate::state::{Lab, Timings};
+
+/// The global object's name.
+pub const NAME: &str = "__impedanceLab";
+
+fn window() -> Option<web_sys::Window> {
+    web_sys::window()
+}
+
+fn set(o: &JsValue, k: &str, v: &JsValue) {
+    // Setting a property of a plain object cannot fail.
+    let _ = js_sys::Reflect::set(o, &JsValue::from_str(k), v);
+}
+
+fn get(o: &JsValue, k: &str) -> JsValue {
+    js_sys::Reflect::get(o, &JsValue::from_str(k)).unwrap_or(JsValue::UNDEFINED)
+}
+
+/// The contract object (`None` outside a browser or before [`install`]).
+fn lab_object() -> Option<JsValue> {
+    let w = window()?;
+    let o = get(&w, NAME);
+    o.is_object().then_some(o)
+}
+
+fn push(o: &JsValue, k: &str, v: f64) {
+    if let Some(arr) = get(o, k).dyn_ref::<js_sys::Array>() {
+        arr.push(&JsValue::from_f64(v));
+    }
+}
+
+fn body_data(k: &str, v: &str) {
+    if let Some(body) = window().and_then(|w| w.document()).and_then(|d| d.body()) {
+        let _ = body.dataset().set(k, v);
+    }
+}
+
+/// The `plots` field: each plot's table entry.
+fn plot_specs() -> js_sys::Array {
+    let example = Params::default();
+    PlotKind::ALL
+        .iter()
+        .map(|&k| {
+            let o: JsValue = js_sys::Object::new().into();
+            set(&o, "name", &k.name().into());
+            set(&o, "title", &k.title().into());
+            set(&o, "yLabel", &k.y_label().into());
+            let series: js_sys::Array = k
+                .series()
+                .iter()
+                .map(|s| {
+                    let e: JsValue = js_sys::Object::new().into();
+                    set(&e, "column", &s.column.name().into());
+                    set(&e, "label", &s.label.text(&example).into());
+                    e
+                })
+                .collect();
+            set(&o, "series", &series);
+            let views: js_sys::Array = k
+                .views()
+                .iter()
+                .map(|v| JsValue::from_str(v.name()))
+                .collect();
+            set(&o, "views", &views);
+            o
+        })
+        .collect()
+}
+
+/// Creates `window.__impedanceLab` with its static fields and its functions. `idle` tells
+/// whether the page has nothing left to do.
+pub fn install(lab: Lab, idle: impl Fn() -> bool + 'static) {
+    let Some(w) = window() else { return };
+    let o: JsValue = js_sys::Object::new().into();
+    set(&o, "plots", &plot_specs());
+    set(&o, "ready", &false.into());
+    set(&o, "exact", &false.into());
+    set(&o, "runs", &0.into());
+    set(&o, "redraws", &0.into());
+    let by: JsValue = js_sys::Object::new().into();
+    for r in Reason::ALL {
+        set(&by, r.name(), &0.into());
+    }
+    set(&o, "redrawsBy", &by);
+    set(&o, "latencies", &js_sys::Array::new());
+    set(&o, "refineMs", &js_sys::Array::new());
+    let idle = Closure::<dyn Fn() -> bool>::new(idle);
+    set(&o, "idle", &idle.into_js_value());
+    let shown = Closure::<dyn Fn(JsValue) -> JsValue>::new(move |p: JsValue| {
+        let Some(p) = p.as_string() else {
+            return JsValue::NULL;
+        };
+        lab.shown_now()
+            .and_then(|s| path::get(&s.run.params, &p))
+            .map_or(JsValue::NULL, |v| JsValue::from_str(&path::value_text(&v)))
+    });
+    set(&o, "shownParam", &shown.into_js_value());
+    set(&w, NAME, &o);
+}
+
+/// The first run (or its error) is on screen.
+pub fn ready() {
+    let Some(o) = lab_object() else { return };
+    if get(&o, "ready").as_bool() != Some(true) {
+        set(&o, "ready", &true.into());
+        body_data("ready", "1");
+    }
+}
+
+/// A redraw finished: `canvases` were drawn for `reason` in `ms` (drawing time only);
+/// `plot_ms`: each canvas's last drawing time.
+pub fn redraw(reason: Reason, ms: f64, canvases: &[PlotKind], plot_ms: &[(PlotKind, f64)]) {
+    let Some(o) = lab_object() else { return };
+    let n = get(&o, "redraws").as_f64().unwrap_or(0.0) + 1.0;
+    set(&o, "redraws", &n.into());
+    let by = get(&o, "redrawsBy");
+    if by.is_object() {
+        let k = get(&by, reason.name()).as_f64().unwrap_or(0.0) + 1.0;
+        set(&by, reason.name(), &k.into());
+    }
+    let last: JsValue = js_sys::Object::new().into();
+    set(&last, "reason", &reason.name().into());
+    let names: js_sys::Array = canvases
+        .iter()
+        .map(|k| JsValue::from_str(k.name()))
+        .collect();
+    set(&last, "canvases", &names);
+    set(&last, "ms", &ms.into());
+    set(&o, "lastRedraw", &last);
+    let per: JsValue = js_sys::Object::new().into();
+    for (k, ms) in plot_ms {
+        set(&per, k.name(), &(*ms).into());
+    }
+    set(&o, "plotMs", &per);
+    body_data("redraws", &n.to_string());
+}
+
+/// A run finished and is drawn: the `runs`-th, `exact` or a preview; `latency` from the input
+/// to the drawn preview (`None` for an exact run).
+pub fn run(runs: u64, t: Timings, exact: bool, latency: Option<f64>) {
+    let Some(o) = lab_object() else { return };
+    set(&o, "lastSimMs", &t.sim_ms.into());
+    set(&o, "lastDrawMs", &t.draw_ms.into());
+    set(&o, "exact", &exact.into());
+    set(&o, "runs", &(runs as f64).into());
+    match latency {
+        Some(l) => push(&o, "latencies", l),
+        None => push(&o, "refineMs", t.sim_ms + t.draw_ms),
+    }
+    body_data("runs", &runs.to_string());
+}

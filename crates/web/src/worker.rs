@@ -1,0 +1,140 @@
+//! The Web Worker client: one module worker (`web/worker.js`) and the messages it understands.
+//!
+//! ## Protocol
+//!
+//! Every message is a plain object with a numeric `id` (the caller's, echoed back) and a string
+//! `kind`, so that new kinds (a sweep, a batch for a pool of workers) join without changing the
+//! others:
+//!
+//! | direction | kind | fields |
+//! |---|---|---|
+//! | page → worker | `run` | `params`: the parameter JSON (as `impedance-lab run --params` reads) |
+//! | worker → page | `run` | `data`: a `Float64Array`, [`impedance_core::record::Column::ALL`] numbers per sample, *transferred* (not copied); `ms`: the simulation's time |
+//! | worker → page | any | `error`: the error's text, in place of the result; `ms` |
+//!
+//! An unknown kind is answered with an `error`. The worker answers in the order it was asked.
+//! Which requests to send and which answers to keep is the scheduler's business
+//! ([`crate::scheduler`]), not this client's.
+
+use impedance_core::Params;
+use wasm_bindgen::closure::Closure;
+use wasm_bindgen::{JsCast, JsValue};
+
+/// The worker's script, relative to the page.
+pub const SCRIPT: &str = "./web/worker.js";
+
+/// A request to the worker.
+#[derive(Clone, Copy, Debug)]
+pub enum Request<'a> {
+    /// Simulate these parameters; answered with every sample.
+    Run(&'a Params),
+}
+
+impl Request<'_> {
+    /// The message's `kind`.
+    pub fn kind(&self) -> &'static str {
+        match self {
+            Request::Run(_) => "run",
+        }
+    }
+
+    fn to_message(self, id: u64) -> js_sys::Object {
+        let msg = js_sys::Object::new();
+        set(&msg, "id", JsValue::from_f64(id as f64));
+        set(&msg, "kind", JsValue::from_str(self.kind()));
+        match self {
+            Request::Run(p) => set(&msg, "params", JsValue::from_str(&p.to_json())),
+        }
+        msg
+    }
+}
+
+/// An answer of the worker.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Reply {
+    /// The request's id.
+    pub id: u64,
+    /// The request's kind.
+    pub kind: String,
+    /// How long the worker computed, ms.
+    pub ms: f64,
+    /// The result: for `run`, the samples' numbers; or the error's text.
+    pub result: Result<Vec<f64>, String>,
+}
+
+fn set(o: &js_sys::Object, k: &str, v: JsValue) {
+    // Setting a property of a plain object cannot fail.
+    let _ = js_sys::Reflect::set(o, &JsValue::from_str(k), &v);
+}
+
+fn get(o: &JsValue, k: &str) -> JsValue {
+    js_sys::Reflect::get(o, &JsValue::from_str(k)).unwrap_or(JsValue::UNDEFINED)
+}
+
+impl Reply {
+    /// Reads a message from the worker; `None` when it is not one of ours (no numeric id).
+    pub fn from_message(data: &JsValue) -> Option<Reply> {
+        let id = get(data, "id").as_f64()?;
+        if !(id >= 0.0 && id.fract() == 0.0) {
+            return None;
+        }
+        let kind = get(data, "kind").as_string().unwrap_or_default();
+        let ms = get(data, "ms").as_f64().unwrap_or(0.0);
+        let result = match get(data, "error").as_string() {
+            Some(e) => Err(e),
+            None => {
+                let d = get(data, "data");
+                match d.dyn_ref::<js_sys::Float64Array>() {
+                    Some(arr) => Ok(arr.to_vec()),
+                    None => Err(format!("the worker's `{kind}` answer has no data")),
+                }
+            }
+        };
+        Some(Reply {
+            id: id as u64,
+            kind,
+            ms,
+            result,
+        })
+    }
+}
+
+/// The page's side of one worker.
+pub struct WorkerClient {
+    worker: web_sys::Worker,
+    /// Kept alive as long as the worker: it receives the answers.
+    _on_message: Closure<dyn FnMut(web_sys::MessageEvent)>,
+}
+
+impl WorkerClient {
+    /// Starts the worker; `on_reply` receives each answer. `None` when the browser cannot start
+    /// a module worker (the caller then computes on the main thread).
+    pub fn start(on_reply: impl FnMut(Reply) + 'static) -> Option<WorkerClient> {
+        let opts = web_sys::WorkerOptions::new();
+        opts.set_type(web_sys::WorkerType::Module);
+        let worker = web_sys::Worker::new_with_options(SCRIPT, &opts).ok()?;
+        let mut on_reply = on_reply;
+        let on_message =
+            Closure::<dyn FnMut(web_sys::MessageEvent)>::new(move |ev: web_sys::MessageEvent| {
+                if let Some(reply) = Reply::from_message(&ev.data()) {
+                    on_reply(reply);
+                }
+            });
+        worker.set_onmessage(Some(on_message.as_ref().unchecked_ref()));
+        Some(WorkerClient {
+            worker,
+            _on_message: on_message,
+        })
+    }
+
+    /// Posts a request; `false` when the browser refused the message.
+    pub fn send(&self, id: u64, request: Request<'_>) -> bool {
+        self.worker.post_message(&request.to_message(id)).is_ok()
+    }
+}
+
+impl Drop for WorkerClient {
+    fn drop(&mut self) {
+        self.worker.terminate();
+    }
+}
