@@ -39,7 +39,7 @@ pub const INK: Rgb = Rgb(50, 55, 65);
 /// Light grey-blue: grid lines.
 pub const GRID: Rgb = Rgb(225, 228, 234);
 
-/// Measured values (X, e, Fe, tau, S_q of axis x or joint 1).
+/// Measured values (X; e, Fe, tau, S_q of axis x or joint 1).
 pub const MEASURED: Rgb = BLUE;
 /// The second measured series of a plot (axis y, joint 2).
 pub const SECOND: Rgb = PURPLE;
@@ -59,8 +59,9 @@ pub const fn column(c: Column) -> Rgb {
     use Column::*;
     match c {
         T => BLACK,
-        Q1 | Qd1 | X1 | E1 | Fe1 | Tau1 | S1 => MEASURED,
-        Q2 | Qd2 | X2 | E2 | Fe2 | Tau2 | S2 => SECOND,
+        // X1 and X2 have plots of their own: measured is blue in both.
+        Q1 | Qd1 | X1 | X2 | E1 | Fe1 | Tau1 | S1 => MEASURED,
+        Q2 | Qd2 | E2 | Fe2 | Tau2 | S2 => SECOND,
         Xd1 | Xd2 => DESIRED,
         Xt1 | Xt2 => MODIFIED,
         V => GREEN,

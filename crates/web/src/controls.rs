@@ -181,7 +181,7 @@ impl Slider {
         let axis = match (self.index(), self.is_both()) {
             (Some(0), _) => " (x axis)",
             (Some(_), _) => " (y axis)",
-            (None, true) => " (both axes)",
+            (None, true) => " (x and y)",
             _ => "",
         };
         let unit = if spec.unit.is_empty() {

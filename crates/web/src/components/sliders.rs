@@ -54,14 +54,27 @@ pub fn GroupPanel(group: Group) -> impl IntoView {
         .map(|s| {
             let axes: Vec<&'static Slider> = s.per_axis().collect();
             let disclosure = (!axes.is_empty()).then(|| {
-                // Open at first when the axes differ (the both-axes slider shows x only).
-                let differ = lab.params.with_untracked(|p| {
-                    let v: Vec<Option<f64>> = axes.iter().map(|a| a.value(p)).collect();
-                    v.windows(2).any(|w| w[0] != w[1])
-                });
+                // The both-axes slider shows x: say so when y differs, and open at first then.
+                let values = move || {
+                    lab.params
+                        .with(|p| s.per_axis().map(|a| a.value(p)).collect::<Vec<_>>())
+                };
+                let differ = move || values().windows(2).any(|w| w[0] != w[1]);
+                let summary = move || {
+                    let v = values();
+                    match (v.first().copied().flatten(), v.get(1).copied().flatten()) {
+                        (Some(x), Some(y)) if x != y => format!(
+                            "x and y separately (now x {}, y {})",
+                            format_number(x),
+                            format_number(y)
+                        ),
+                        _ => "x and y separately".to_string(),
+                    }
+                };
+                let open = untrack(differ);
                 view! {
-                    <details class="axes" data-axes=s.path open=differ>
-                        <summary>"x and y separately"</summary>
+                    <details class="axes" data-axes=s.path open=open>
+                        <summary>{summary}</summary>
                         {axes.iter().map(|&a| view! { <SliderRow s=a/> }).collect_view()}
                     </details>
                 }

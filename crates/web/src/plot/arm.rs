@@ -108,11 +108,9 @@ pub fn draw(
 
     // The title on top, the legend in its own strip (right when the canvas is wide, else below),
     // so it never covers the arm or its base.
+    let title = format!("The arm to scale at t = {:.3} s", now.t);
     let area = root
-        .titled(
-            &format!("The arm to scale at t = {:.3} s", now.t),
-            caption_font(scale),
-        )
+        .titled(&title, caption_font(&root, &title, scale))
         .map_err(err)?;
     let (aw, ah) = area.dim_in_pixel();
     let (lw, lh) = legend::size(&area, &entries, scale)?;
@@ -121,8 +119,10 @@ pub fn draw(
         let (a, b) = area.split_horizontally(aw as i32 - lw - px(8.0, scale));
         (a, b, Place::At(0, px(8.0, scale)))
     } else {
+        // Below the arm, in line with its plotting area when there is room.
         let (a, b) = area.split_vertically(ah as i32 - lh);
-        (a, b, Place::At(px(64.0, scale), 0))
+        let left = px(64.0, scale).min(aw as i32 - lw).max(0);
+        (a, b, Place::At(left, 0))
     };
     let margin = w(8.0);
     let x_area = w(46.0);

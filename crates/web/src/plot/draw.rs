@@ -36,9 +36,23 @@ pub fn rgb(c: Rgb) -> RGBColor {
     RGBColor(c.0, c.1, c.2)
 }
 
-/// The caption font.
-pub fn caption_font(scale: f64) -> (&'static str, f64) {
-    ("sans-serif", 17.0 * scale)
+/// The caption font for `text` over an area `width` pixels wide: 17 px, smaller (down to 11
+/// px) when the text would not fit.
+pub fn caption_font<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    text: &str,
+    scale: f64,
+) -> TextStyle<'static> {
+    let size = 17.0 * scale;
+    let font = TextStyle::from(("sans-serif", size).into_font());
+    let room = f64::from(area.dim_in_pixel().0) - 16.0 * scale;
+    match area.estimate_text_size(text, &font) {
+        Ok((w, _)) if f64::from(w) > room && w > 0 => {
+            let fitted = (size * room / f64::from(w)).max(11.0 * scale);
+            TextStyle::from(("sans-serif", fitted).into_font())
+        }
+        _ => font,
+    }
 }
 
 /// A white drawing area over a whole canvas.
@@ -102,7 +116,7 @@ pub fn chart(
     let t1 = if t1 > t0 { t1 } else { t0 + 1.0 };
     let mut builder = ChartBuilder::on(&root);
     builder
-        .caption(&spec.title, caption_font(scale))
+        .caption(&spec.title, caption_font(&root, &spec.title, scale))
         .margin(width(8.0, scale))
         .x_label_area_size(width(40.0, scale))
         .y_label_area_size(width(64.0, scale));

@@ -193,11 +193,12 @@ pub fn y_range(spec: &ChartSpec) -> (f64, f64) {
 }
 
 /// The tick positions of a symmetric log axis over `[lo, hi]` (drawing coordinates): zero and
-/// the powers of ten of the threshold `c` times 1, 10, 100, ... on each side that fall inside.
+/// the threshold `c` times 10, 100, 1000, ... on each side that fall inside (`±c` itself would
+/// crowd zero's label).
 pub fn symlog_ticks(c: f64, (lo, hi): (f64, f64)) -> Vec<f64> {
     let axis = Axis::SymLog(c);
     let mut out = Vec::new();
-    let mut m = c;
+    let mut m = 10.0 * c;
     for _ in 0..12 {
         for v in [-m, m] {
             let f = axis.forward(v);
