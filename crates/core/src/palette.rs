@@ -28,6 +28,10 @@ pub const GREEN: Rgb = Rgb(0, 150, 70);
 pub const RED: Rgb = Rgb(205, 30, 40);
 /// Purple: the second measured series (axis y, joint 2).
 pub const PURPLE: Rgb = Rgb(140, 60, 180);
+/// Brown: a further series (the CLI's real-robot figures).
+pub const BROWN: Rgb = Rgb(140, 86, 75);
+/// Pink: a further series (the CLI's real-robot figures).
+pub const PINK: Rgb = Rgb(227, 119, 194);
 /// Grey: the pinned (ghost) run and secondary references.
 pub const GREY: Rgb = Rgb(120, 120, 120);
 /// Black: text and frames.
