@@ -207,35 +207,26 @@ where
     let clamp = |pts: &[(f64, f64)]| -> Vec<(f64, f64)> {
         pts.iter().map(|&(t, y)| (t, y.max(floor))).collect()
     };
+    // The pinned run first (wide, pale), then the run's lines (levels dashed).
+    let ghost = spec
+        .ghost
+        .iter()
+        .map(|l| (l, rgb(l.color).mix(0.55).stroke_width(width(3.0, scale))));
+    let current = spec
+        .lines
+        .iter()
+        .map(|l| (l, rgb(l.color).stroke_width(width(2.0, scale))));
     let mut entries: Vec<Entry<'_>> = Vec::new();
-    for l in &spec.ghost {
-        let style = rgb(l.color).mix(0.55).stroke_width(width(3.0, scale));
-        chart
-            .draw_series(LineSeries::new(clamp(&l.points), style))
-            .map_err(err)?;
-        if !l.label.is_empty() {
-            entries.push(Entry {
-                label: &l.label,
-                style,
-                dashed: false,
-            });
-        }
-    }
-    for l in &spec.lines {
-        let style = rgb(l.color).stroke_width(width(2.0, scale));
+    for (l, style) in ghost.chain(current) {
+        let points = clamp(&l.points);
         if l.dashed {
             let dash = width(8.0, scale);
             chart
-                .draw_series(DashedLineSeries::new(
-                    clamp(&l.points),
-                    dash,
-                    dash / 2,
-                    style,
-                ))
+                .draw_series(DashedLineSeries::new(points, dash, dash / 2, style))
                 .map_err(err)?;
         } else {
             chart
-                .draw_series(LineSeries::new(clamp(&l.points), style))
+                .draw_series(LineSeries::new(points, style))
                 .map_err(err)?;
         }
         if !l.label.is_empty() {

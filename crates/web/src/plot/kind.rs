@@ -150,6 +150,22 @@ const fn col(column: Column, label: &'static str) -> Series {
     }
 }
 
+/// A column in metres drawn in millimetres.
+const fn mm(column: Column, label: &'static str) -> Series {
+    Series {
+        factor: 1e3,
+        ..col(column, label)
+    }
+}
+
+/// A column's magnitude (for a log axis).
+const fn magnitude(column: Column, label: &'static str) -> Series {
+    Series {
+        abs: true,
+        ..col(column, label)
+    }
+}
+
 /// A horizontal reference line of a plot (the wall, a desired or analytic value, a limit).
 #[derive(Clone, Debug, PartialEq)]
 pub struct Level {
@@ -172,14 +188,12 @@ struct Info {
     views: &'static [View],
 }
 
-const MM: f64 = 1e3;
-
 /// The table, in the order of [`PlotKind`]'s variants.
 const INFOS: [Info; 8] = {
     use Column::*;
     [
         // PlotKind::X1
-    Info {
+        Info {
             name: "x1",
             title: "X1: end-effector x, desired and modified",
             y_label: "x (m)",
@@ -193,7 +207,7 @@ const INFOS: [Info; 8] = {
             views: &[View::Full],
         },
         // PlotKind::Force
-    Info {
+        Info {
             name: "force",
             title: "Contact force Fe1",
             y_label: "Fe1 (N)",
@@ -203,7 +217,7 @@ const INFOS: [Info; 8] = {
             views: &[View::Full, View::After(0.5)],
         },
         // PlotKind::Arm
-    Info {
+        Info {
             name: "arm",
             title: "The arm to scale",
             y_label: "y (m)",
@@ -213,7 +227,7 @@ const INFOS: [Info; 8] = {
             views: &[View::Full],
         },
         // PlotKind::X2
-    Info {
+        Info {
             name: "x2",
             title: "X2: end-effector y and desired",
             y_label: "y (m)",
@@ -223,26 +237,17 @@ const INFOS: [Info; 8] = {
             views: &[View::Full],
         },
         // PlotKind::Error
-    Info {
+        Info {
             name: "error",
             title: "Tracking errors e = X~d − X",
             y_label: "e (mm)",
             hint: "e = X~d − X in millimetres: the start error, then convergence. Raise α or γ to shrink it; push them too far and it breaks.",
-            series: &[
-                Series {
-                    factor: MM,
-                    ..col(E1, "e1 = X~d1 − X1")
-                },
-                Series {
-                    factor: MM,
-                    ..col(E2, "e2 = X~d2 − X2")
-                },
-            ],
+            series: &[mm(E1, "e1 = X~d1 − X1"), mm(E2, "e2 = X~d2 − X2")],
             axis: Axis::Linear,
             views: &[View::Full, View::After(0.5), View::SymLog(0.01)],
         },
         // PlotKind::Torque
-    Info {
+        Info {
             name: "torque",
             title: "Joint torques τ applied",
             y_label: "τ (N m)",
@@ -252,27 +257,21 @@ const INFOS: [Info; 8] = {
             views: &[View::SymLog(1.0), View::Full, View::After(0.1)],
         },
         // PlotKind::Sliding
-    Info {
+        Info {
             name: "sliding",
             title: "Sliding variable |S_q| and Lyapunov V (34), log scale",
             y_label: "|S_q| (rad/s), V (J)",
             hint: "The sliding variable S_q and the Lyapunov function V (34) should fall by orders of magnitude.",
             series: &[
-                Series {
-                    abs: true,
-                    ..col(S1, "|S_q1| (rad/s)")
-                },
-                Series {
-                    abs: true,
-                    ..col(S2, "|S_q2| (rad/s)")
-                },
+                magnitude(S1, "|S_q1| (rad/s)"),
+                magnitude(S2, "|S_q2| (rad/s)"),
                 col(V, "V = ½ S_qᵀ M̂ S_q (J)"),
             ],
             axis: Axis::Log,
             views: &[View::Full],
         },
         // PlotKind::Eta
-    Info {
+        Info {
             name: "eta",
             title: "Uncertainty bound η",
             y_label: "η (N m)",
@@ -440,6 +439,27 @@ mod tests {
         names.dedup();
         assert_eq!(names.len(), PlotKind::ALL.len());
         assert_eq!(PlotKind::from_name("nope"), None);
+    }
+
+    #[test]
+    fn the_table_is_in_the_order_of_the_variants() {
+        use PlotKind::*;
+        let names = [
+            (X1, "x1"),
+            (Force, "force"),
+            (Arm, "arm"),
+            (X2, "x2"),
+            (Error, "error"),
+            (Torque, "torque"),
+            (Sliding, "sliding"),
+            (Eta, "eta"),
+        ];
+        for (k, n) in names {
+            assert_eq!(k.name(), n);
+        }
+        assert_eq!(Torque.axis(), Axis::Linear);
+        assert_eq!(Sliding.axis(), Axis::Log);
+        assert_eq!(Error.series()[0].column, Column::E1);
     }
 
     #[test]
