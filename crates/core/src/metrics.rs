@@ -18,6 +18,21 @@ pub fn param_error_norm(p: &Params) -> f64 {
     crate::kinematics::norm(&d)
 }
 
+/// The analytic steady-state contact force of MODEL.md Section 4, N: when the wall is enabled,
+/// `ax = 0` and `cx > x_w`; else `None`. From the parameters alone (the page draws it before it
+/// computes a run's metrics).
+pub fn analytic_steady_force(p: &Params) -> Option<f64> {
+    let tr = &p.trajectory;
+    (p.wall.enabled && tr.amplitude[0] == 0.0 && tr.center[0] > p.wall.position).then(|| {
+        steady_state_force(
+            &p.impedance,
+            tr.center[0],
+            p.wall.position,
+            p.wall.stiffness,
+        )
+    })
+}
+
 /// Summary figures of one run. Serialised with MODEL.md's names (the CLI's `--metrics` JSON).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Metrics {
@@ -82,18 +97,7 @@ impl Metrics {
             }
         }
         let count = s.len().max(1) as f64;
-        let tr = &p.trajectory;
-        let force_steady_analytic_n = (p.wall.enabled
-            && tr.amplitude[0] == 0.0
-            && tr.center[0] > p.wall.position)
-            .then(|| {
-                steady_state_force(
-                    &p.impedance,
-                    tr.center[0],
-                    p.wall.position,
-                    p.wall.stiffness,
-                )
-            });
+        let force_steady_analytic_n = analytic_steady_force(p);
         Metrics {
             max_error_mm,
             settle_time_s,

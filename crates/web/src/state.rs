@@ -7,6 +7,7 @@
 //! it, never copied). Runs are behind an [`Rc`]: a draw clones the `Rc` out of the signal and
 //! holds no borrow of the state while it draws.
 
+use std::cell::OnceCell;
 use std::rc::Rc;
 
 use impedance_core::{Metrics, Params, Run, SimError};
@@ -26,21 +27,26 @@ const MAX_MESSAGES: usize = 8;
 pub struct Shown {
     /// The run.
     pub run: Rc<Run>,
-    /// Its metrics.
-    pub metrics: Rc<Metrics>,
+    /// Its metrics, computed when first asked for (by the metrics panel, after the plots are
+    /// drawn: they are not on the way from a slider to its redraw).
+    metrics: Rc<OnceCell<Metrics>>,
     /// It is the exact run of its parameters (the scenario's step), not a preview.
     pub exact: bool,
 }
 
 impl Shown {
-    /// A run and its metrics.
+    /// A run to show.
     pub fn new(run: Run, exact: bool) -> Shown {
-        let metrics = Rc::new(Metrics::of(&run));
         Shown {
             run: Rc::new(run),
-            metrics,
+            metrics: Rc::default(),
             exact,
         }
+    }
+
+    /// The run's metrics.
+    pub fn metrics(&self) -> &Metrics {
+        self.metrics.get_or_init(|| Metrics::of(&self.run))
     }
 }
 

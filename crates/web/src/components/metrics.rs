@@ -80,8 +80,8 @@ pub fn MetricsPanel() -> impl IntoView {
     let scenario = move || lab.params.with(|p| p.scenario);
     let has_ghost = move || lab.ghost.with(Option::is_some);
     let rows = move || {
-        let m = lab.shown.with(|s| s.as_ref().map(|s| s.metrics.clone()));
-        let g = lab.ghost.with(|g| g.as_ref().map(|g| g.metrics.clone()));
+        let m = lab.shown.with(|s| s.as_ref().map(|s| s.metrics().clone()));
+        let g = lab.ghost.with(|g| g.as_ref().map(|g| g.metrics().clone()));
         let r = paper::reported(scenario());
         let Some(m) = m else {
             return view! {

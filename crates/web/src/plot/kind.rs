@@ -2,10 +2,11 @@
 //! draws, its reference lines and the views it offers. The drawing code, the components and the
 //! end-to-end tests (through [`crate::telemetry`]) all read this table; nothing else names a plot.
 
+use impedance_core::metrics::analytic_steady_force;
 use impedance_core::palette::{self, Rgb};
 use impedance_core::params::ControllerKind;
 use impedance_core::record::Column;
-use impedance_core::{paper, Metrics, Params, Run};
+use impedance_core::{paper, Params, Run};
 
 /// One plot of the page (the arm included: it is a canvas like the others).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
@@ -362,7 +363,7 @@ impl PlotKind {
     }
 
     /// The horizontal reference lines of this plot for a run.
-    pub fn levels(self, run: &Run, metrics: &Metrics) -> Vec<Level> {
+    pub fn levels(self, run: &Run) -> Vec<Level> {
         let p = &run.params;
         let mut out = Vec::new();
         match self {
@@ -379,7 +380,7 @@ impl PlotKind {
                         value: f,
                     });
                 }
-                if let Some(f) = metrics.force_steady_analytic_n {
+                if let Some(f) = analytic_steady_force(p) {
                     out.push(Level {
                         label: format!("analytic steady state {f:.3} N"),
                         color: palette::ANALYTIC,

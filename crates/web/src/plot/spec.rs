@@ -3,7 +3,7 @@
 //! under it, the time span of the chosen [`View`] and its y axis.
 
 use impedance_core::palette::{self, Rgb};
-use impedance_core::{Metrics, Run};
+use impedance_core::Run;
 
 use super::downsample::min_max_by;
 use super::kind::{Axis, PlotKind, View};
@@ -91,11 +91,10 @@ fn series(
 }
 
 /// Builds the chart `kind` of `run` in `view`, with the pinned run `ghost` under it,
-/// downsampled to `columns` pixel columns. `metrics` are the run's ([`Metrics::of`]).
+/// downsampled to `columns` pixel columns.
 pub fn chart(
     kind: PlotKind,
     run: &Run,
-    metrics: &Metrics,
     ghost: Option<&Run>,
     view: View,
     columns: usize,
@@ -115,7 +114,7 @@ pub fn chart(
             dashed: false,
         })
         .collect();
-    lines.extend(kind.levels(run, metrics).into_iter().map(|l| Line {
+    lines.extend(kind.levels(run).into_iter().map(|l| Line {
         label: l.label,
         color: l.color,
         points: vec![
@@ -246,19 +245,18 @@ mod tests {
     }
 
     fn lines(kind: PlotKind, run: &Run, view: View) -> ChartSpec {
-        chart(kind, run, &Metrics::of(run), None, view, 400)
+        chart(kind, run, None, view, 400)
     }
 
     #[test]
     fn every_plot_has_series_and_a_sane_range() {
         let run = short(Scenario::Paper3);
-        let m = Metrics::of(&run);
         for kind in PlotKind::ALL {
             if kind == PlotKind::Arm {
                 continue;
             }
             for &view in kind.views() {
-                let c = chart(kind, &run, &m, Some(&run), view, 400);
+                let c = chart(kind, &run, Some(&run), view, 400);
                 assert!(!c.lines.is_empty(), "{kind:?}");
                 assert!(!c.ghost.is_empty(), "{kind:?}");
                 assert!(c.lines.iter().all(|l| l.points.len() <= 802), "{kind:?}");

@@ -207,14 +207,7 @@ impl Render {
             _ => {
                 let view = self.lab.views.with_untracked(|v| v.of(kind));
                 let columns = (c.width() as usize).max(50);
-                let chart = spec::chart(
-                    kind,
-                    &shown.run,
-                    &shown.metrics,
-                    ghost.as_deref(),
-                    view,
-                    columns,
-                );
+                let chart = spec::chart(kind, &shown.run, ghost.as_deref(), view, columns);
                 draw::chart(c, &chart, scale)
             }
         }
