@@ -17,9 +17,11 @@
 //! | [`components`] | the panels of the page |
 //! | [`telemetry`] | the test contract `window.__impedanceLab` |
 //! | [`controls`], [`query`], [`flat`] | the slider table, the URL query, runs as flat arrays (pure) |
+//! | [`browser`] | the clock and object properties, shared by the modules above |
 //! | [`app`] | the composition root |
 
 pub mod app;
+pub mod browser;
 pub mod components;
 pub mod controls;
 pub mod export;

@@ -3,14 +3,10 @@
 
 use leptos::prelude::*;
 
+use crate::browser::now_ms;
+
 use crate::render::{Reason, Render};
 use crate::state::Lab;
-
-fn now_ms() -> f64 {
-    web_sys::window()
-        .and_then(|w| w.performance())
-        .map_or(0.0, |p| p.now())
-}
 
 /// Plays from the scrubber's sample (from the start when at the end), or pauses.
 pub fn toggle(lab: Lab, render: Render) {

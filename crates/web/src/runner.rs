@@ -12,6 +12,8 @@ use std::time::Duration;
 use impedance_core::{simulate, Params, Run};
 use leptos::leptos_dom::helpers::TimeoutHandle;
 use leptos::prelude::*;
+
+use crate::browser::now_ms;
 use serde_json::Value;
 use wasm_bindgen::JsValue;
 
@@ -44,12 +46,6 @@ pub struct Runner {
 /// The runner from the context.
 pub fn use_runner() -> Runner {
     expect_context::<Runner>()
-}
-
-fn now_ms() -> f64 {
-    web_sys::window()
-        .and_then(|w| w.performance())
-        .map_or(0.0, |p| p.now())
 }
 
 /// Writes the parameters into the URL (`history.replaceState`: no new history entry).

@@ -27,6 +27,8 @@ use impedance_core::Params;
 use wasm_bindgen::closure::Closure;
 use wasm_bindgen::{JsCast, JsValue};
 
+use crate::browser::{get, set};
+
 use crate::plot::PlotKind;
 use crate::render::Reason;
 use crate::state::{Lab, Timings};
@@ -36,15 +38,6 @@ pub const NAME: &str = "__impedanceLab";
 
 fn window() -> Option<web_sys::Window> {
     web_sys::window()
-}
-
-fn set(o: &JsValue, k: &str, v: &JsValue) {
-    // Setting a property of a plain object cannot fail.
-    let _ = js_sys::Reflect::set(o, &JsValue::from_str(k), v);
-}
-
-fn get(o: &JsValue, k: &str) -> JsValue {
-    js_sys::Reflect::get(o, &JsValue::from_str(k)).unwrap_or(JsValue::UNDEFINED)
 }
 
 /// The contract object (`None` outside a browser or before [`install`]).

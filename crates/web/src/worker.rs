@@ -20,6 +20,8 @@ use impedance_core::Params;
 use wasm_bindgen::closure::Closure;
 use wasm_bindgen::{JsCast, JsValue};
 
+use crate::browser::{get, set};
+
 /// The worker's script, relative to the page.
 pub const SCRIPT: &str = "./web/worker.js";
 
@@ -38,12 +40,12 @@ impl Request<'_> {
         }
     }
 
-    fn to_message(self, id: u64) -> js_sys::Object {
-        let msg = js_sys::Object::new();
-        set(&msg, "id", JsValue::from_f64(id as f64));
-        set(&msg, "kind", JsValue::from_str(self.kind()));
+    fn to_message(self, id: u64) -> JsValue {
+        let msg: JsValue = js_sys::Object::new().into();
+        set(&msg, "id", &JsValue::from_f64(id as f64));
+        set(&msg, "kind", &JsValue::from_str(self.kind()));
         match self {
-            Request::Run(p) => set(&msg, "params", JsValue::from_str(&p.to_json())),
+            Request::Run(p) => set(&msg, "params", &JsValue::from_str(&p.to_json())),
         }
         msg
     }
@@ -60,15 +62,6 @@ pub struct Reply {
     pub ms: f64,
     /// The result: for `run`, the samples' numbers; or the error's text.
     pub result: Result<Vec<f64>, String>,
-}
-
-fn set(o: &js_sys::Object, k: &str, v: JsValue) {
-    // Setting a property of a plain object cannot fail.
-    let _ = js_sys::Reflect::set(o, &JsValue::from_str(k), &v);
-}
-
-fn get(o: &JsValue, k: &str) -> JsValue {
-    js_sys::Reflect::get(o, &JsValue::from_str(k)).unwrap_or(JsValue::UNDEFINED)
 }
 
 impl Reply {

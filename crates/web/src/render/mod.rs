@@ -13,6 +13,8 @@ use std::time::Duration;
 
 use leptos::prelude::*;
 
+use crate::browser::now_ms;
+
 use crate::plot::{arm, draw, spec, PlotKind};
 use crate::state::Lab;
 use crate::telemetry;
@@ -49,12 +51,6 @@ fn dpr() -> f64 {
     web_sys::window()
         .map_or(1.0, |w| w.device_pixel_ratio())
         .clamp(1.0, 2.0)
-}
-
-fn now_ms() -> f64 {
-    web_sys::window()
-        .and_then(|w| w.performance())
-        .map_or(0.0, |p| p.now())
 }
 
 /// The renderer from the context.

@@ -1,0 +1,21 @@
+//! Small wrappers over the browser used by several modules: the clock and the properties of
+//! plain JavaScript objects. Outside a browser (native tests) the clock reads 0.
+
+use wasm_bindgen::JsValue;
+
+/// `performance.now()`, ms.
+pub fn now_ms() -> f64 {
+    web_sys::window()
+        .and_then(|w| w.performance())
+        .map_or(0.0, |p| p.now())
+}
+
+/// Sets a property of a plain object (which cannot fail for a plain object).
+pub fn set(o: &JsValue, k: &str, v: &JsValue) {
+    let _ = js_sys::Reflect::set(o, &JsValue::from_str(k), v);
+}
+
+/// A property of an object, `undefined` when it has none.
+pub fn get(o: &JsValue, k: &str) -> JsValue {
+    js_sys::Reflect::get(o, &JsValue::from_str(k)).unwrap_or(JsValue::UNDEFINED)
+}
