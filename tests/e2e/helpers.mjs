@@ -232,7 +232,9 @@ export async function text(page, sel) {
   }, sel);
 }
 
-export async function shot(page, name, { fullPage = true } = {}) {
+/** A screenshot into OUT_DIR. From 1000 px wide the page is one screen (its panes scroll): the
+ * viewport is what a user sees; pass fullPage for a phone's whole page. */
+export async function shot(page, name, { fullPage = false } = {}) {
   await page.screenshot({ path: path.join(OUT_DIR, name + '.png'), fullPage });
 }
 

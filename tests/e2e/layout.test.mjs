@@ -53,10 +53,10 @@ for (const [w, h] of SIZES) {
     const { page, context, log } = await openPage(browser, '?scenario=paper-3', { viewport: { width: w, height: h } });
     try {
       await waitIdle(page);
-      await shot(page, `layout-${w}x${h}`, { fullPage: false });
-      if (w === 1600) await shot(page, 'readme-screenshot', { fullPage: false });
+      await shot(page, `layout-${w}x${h}`);
+      if (w === 1600) await shot(page, 'readme-screenshot');
       // Below 1000 px the page scrolls: the whole of it too.
-      if (w < 1000) await shot(page, `layout-${w}x${h}-full`);
+      if (w < 1000) await shot(page, `layout-${w}x${h}-full`, { fullPage: true });
 
       // Nothing sticks out sideways, the header included.
       const o = await overflowing(page);
@@ -120,7 +120,7 @@ for (const [w, h] of SIZES) {
         // A per-axis slider works from the disclosure.
         await redrawAfter(page, () => setSlider(page, 'impedance.stiffness[0]', 300));
         assert.equal(await page.inputValue('input[type=number][data-param-number="impedance.stiffness[0]"]'), '300');
-        await shot(page, `layout-${w}x${h}-axes`, { fullPage: false });
+        await shot(page, `layout-${w}x${h}-axes`);
       }
       assert.deepEqual(log.pageErrors, [], 'no page error');
     } finally {

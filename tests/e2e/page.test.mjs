@@ -4,7 +4,7 @@
 import { test, before, after } from 'node:test';
 import assert from 'node:assert/strict';
 import {
-  launch, openPage, snapshot, changed, redrawAfter, redrawFor, runs, waitRedraw, waitExact, setSlider,
+  launch, openPage, snapshot, changed, redrawAfter, redrawFor, runs, waitRedraw, waitExact, waitIdle, setSlider,
   sliderValue, numberValue, sameNumber, sliders, text, shot, download, query, plotSpecs, SCENARIOS, T_RUN,
 } from './helpers.mjs';
 
@@ -167,6 +167,10 @@ test('an unreachable start shows its error, and the metrics say there is no run'
     }, null, { timeout: T_RUN });
     const err = await text(page, '#error');
     assert.match(err, /unreachable/i, `#error says why: ${err}`);
+    // At rest the error is the exact run's, not the preview's.
+    await waitIdle(page);
+    assert.doesNotMatch(await text(page, '#error'), /preview/);
+    assert.equal(await page.evaluate(() => window.__impedanceLab.exact), true, 'the exact run failed too');
     const summary = await text(page, '#paper-summary');
     assert.match(summary, /^Paper \(paper-1\): maximum tracking errors/, `the paper's summary without a run: ${summary}`);
     assert.doesNotMatch(summary, /Paper: \./);

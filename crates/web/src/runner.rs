@@ -235,9 +235,13 @@ impl Runner {
     /// Shows a finished run (or its error, keeping the last good run) and has it drawn; the run
     /// counts when its redraw finishes. `since`: the input time stamp a preview answers.
     fn show(self, result: Result<Run, String>, exact: bool, sim_ms: f64, since: Option<f64>) {
+        let has_run = self.lab.shown.with_untracked(Option::is_some);
         let scope = match (&result, exact) {
             (Ok(_), true) => Some(Scope::All),
             (Ok(_), false) => Some(Scope::OnScreen),
+            // No good run yet: the canvases say so.
+            (Err(_), true) if !has_run => Some(Scope::All),
+            (Err(_), false) if !has_run => Some(Scope::OnScreen),
             // The plots left stale by previews show the last good run.
             (Err(_), true) => Some(Scope::Dirty),
             (Err(_), false) => None,

@@ -9,7 +9,14 @@ use crate::state::use_lab;
 #[component]
 pub fn Header() -> impl IntoView {
     let lab = use_lab();
-    let exact = move || lab.shown.with(|s| s.as_ref().is_some_and(|s| s.exact));
+    // What the plots show: nothing yet, a preview or the exact run.
+    let badge = move || {
+        lab.shown.with(|s| match s {
+            None => ("badge preview", "no run"),
+            Some(s) if s.exact => ("badge exact", "exact run"),
+            Some(_) => ("badge preview", "preview"),
+        })
+    };
     view! {
         <header class="top">
             <div class="brand">
@@ -22,9 +29,7 @@ pub fn Header() -> impl IntoView {
             <div class="status" aria-live="polite">
                 <span>"simulation "<b id="sim-ms">{move || format!("{:.1}", lab.timings.get().sim_ms)}</b>" ms"</span>
                 <span>"redraw "<b id="draw-ms">{move || format!("{:.1}", lab.timings.get().draw_ms)}</b>" ms"</span>
-                <span class=move || if exact() { "badge exact" } else { "badge preview" }>
-                    {move || if exact() { "exact run" } else { "preview" }}
-                </span>
+                <span class=move || badge().0>{move || badge().1}</span>
             </div>
         </header>
     }

@@ -8,6 +8,7 @@ use plotters::coord::ranged1d::{
 use plotters::coord::types::RangedCoordf64;
 use plotters::coord::Shift;
 use plotters::prelude::*;
+use plotters::style::text_anchor::{HPos, Pos, VPos};
 
 use impedance_core::palette::{self, Rgb};
 
@@ -64,6 +65,30 @@ pub fn canvas_area(
         .into_drawing_area();
     root.fill(&WHITE).map_err(err)?;
     Ok(root)
+}
+
+/// A canvas before any run: the plot's title and a note, so the page's shape stays readable.
+pub fn placeholder(
+    canvas: web_sys::HtmlCanvasElement,
+    title: &str,
+    scale: f64,
+) -> Result<(), String> {
+    let root = canvas_area(canvas)?;
+    let area = root
+        .titled(title, caption_font(&root, title, scale))
+        .map_err(err)?;
+    let (w, h) = area.dim_in_pixel();
+    let grey = rgb(palette::GREY);
+    let note = TextStyle::from(("sans-serif", 15.0 * scale).into_font())
+        .color(&grey)
+        .pos(Pos::new(HPos::Center, VPos::Center));
+    area.draw(&Text::new(
+        "No run to show yet",
+        (w as i32 / 2, h as i32 / 2),
+        note,
+    ))
+    .map_err(err)?;
+    root.present().map_err(err)
 }
 
 /// The axis descriptions and tick counts of a grid.

@@ -186,14 +186,14 @@ impl Render {
     }
 
     fn paint(self, kind: PlotKind) -> Result<(), String> {
-        let Some(shown) = self.lab.shown_now() else {
-            return Ok(());
-        };
         let Some(c) = canvas(kind) else {
             return Ok(());
         };
         let scale = dpr();
         self.fit(&c, kind, scale);
+        let Some(shown) = self.lab.shown_now() else {
+            return draw::placeholder(c, kind.title(), scale);
+        };
         let ghost = self.lab.ghost_now();
         match kind {
             PlotKind::Arm => {
