@@ -132,7 +132,7 @@ export async function redrawFor(page, reason, action, timeout = T_RUN) {
 
 /** Waits until the page has nothing left to do (window.__impedanceLab.idle()). */
 export async function waitIdle(page, timeout = T_RUN) {
-  await page.waitForFunction(() => window.__impedanceLab.idle() === true, null, { timeout });
+  await page.waitForFunction(() => !!window.__impedanceLab && window.__impedanceLab.idle() === true, null, { timeout });
 }
 
 /** Waits for a redraw after `before` (a value of runs()); with exact, for the exact one. */

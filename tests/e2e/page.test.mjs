@@ -5,7 +5,7 @@ import { test, before, after } from 'node:test';
 import assert from 'node:assert/strict';
 import {
   launch, openPage, snapshot, changed, redrawAfter, redrawFor, runs, waitRedraw, waitExact, waitIdle, setSlider,
-  sliderValue, numberValue, sameNumber, sliders, text, shot, download, query, plotSpecs, SCENARIOS, T_RUN,
+  sliderValue, numberValue, sameNumber, sliders, text, shot, download, query, plotSpecs, pageUrl, SCENARIOS, T_RUN,
 } from './helpers.mjs';
 
 let browser;
@@ -329,5 +329,22 @@ test('every scenario draws without error (screenshots)', { timeout: 4 * T_RUN },
     } finally {
       await context.close();
     }
+  }
+});
+
+test('without its worker the page computes the exact run itself', { timeout: 2 * T_RUN }, async () => {
+  const context = await browser.newContext({ viewport: { width: 1400, height: 1000 } });
+  try {
+    const page = await context.newPage();
+    const warnings = [];
+    page.on('console', (m) => warnings.push(m.text()));
+    await page.route('**/web/worker.js', (r) => r.fulfill({ status: 404, body: 'gone' }));
+    await page.goto((await pageUrl()) + '?scenario=paper-3');
+    await waitIdle(page);
+    assert.equal(await page.evaluate(() => window.__impedanceLab.exact), true, 'the exact run');
+    assert.equal(await text(page, '#error'), '', 'no error');
+    assert.ok(warnings.some((w) => /exact runs on the main thread/.test(w)), `the page says so: ${warnings}`);
+  } finally {
+    await context.close();
   }
 });

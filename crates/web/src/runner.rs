@@ -78,7 +78,10 @@ impl Runner {
 
     /// Starts the worker and the first run (a preview at once, the exact run right after).
     pub fn begin(self) {
-        let worker = WorkerClient::start(move |reply| self.on_reply(reply));
+        let worker = WorkerClient::start(
+            move |reply| self.on_reply(reply),
+            move |e| self.on_worker_failed(&e),
+        );
         if worker.is_none() {
             web_sys::console::warn_1(&"no Web Worker: exact runs on the main thread".into());
         }
@@ -212,6 +215,25 @@ impl Runner {
                     result,
                 });
             }
+        }
+    }
+
+    /// The worker failed (its script did not load): from now on exact runs are computed here,
+    /// the one it was computing first.
+    fn on_worker_failed(self, error: &str) {
+        web_sys::console::warn_1(
+            &format!("Web Worker: {error}; exact runs on the main thread").into(),
+        );
+        let Some((worker, running)) = self
+            .inner
+            .try_update_value(|i| (i.worker.take(), i.scheduler.running()))
+        else {
+            return;
+        };
+        // Dropped in a task of its own: this very call runs in one of its callbacks.
+        set_timeout(move || drop(worker), Duration::ZERO);
+        if let Some(id) = running {
+            self.send_exact(id);
         }
     }
 

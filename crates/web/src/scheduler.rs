@@ -215,6 +215,11 @@ impl Scheduler {
         self.newest
     }
 
+    /// The request being computed, if any (to compute it elsewhere when the worker fails).
+    pub fn running(&self) -> Option<Generation> {
+        self.running
+    }
+
     /// Nothing is queued, armed or computing: the page shows the final run of its parameters.
     pub fn idle(&self) -> bool {
         self.preview.is_none()

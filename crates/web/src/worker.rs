@@ -95,28 +95,40 @@ impl Reply {
 /// The page's side of one worker.
 pub struct WorkerClient {
     worker: web_sys::Worker,
-    /// Kept alive as long as the worker: it receives the answers.
+    /// Kept alive as long as the worker: they receive the answers and the failures.
     _on_message: Closure<dyn FnMut(web_sys::MessageEvent)>,
+    _on_error: Closure<dyn FnMut(web_sys::Event)>,
 }
 
 impl WorkerClient {
-    /// Starts the worker; `on_reply` receives each answer. `None` when the browser cannot start
-    /// a module worker (the caller then computes on the main thread).
-    pub fn start(on_reply: impl FnMut(Reply) + 'static) -> Option<WorkerClient> {
+    /// Starts the worker; `on_reply` receives each answer, `on_error` a failure of the worker
+    /// itself (its script did not load: no answer will come). `None` when the browser cannot
+    /// start a module worker (the caller then computes on the main thread).
+    pub fn start(
+        mut on_reply: impl FnMut(Reply) + 'static,
+        mut on_error: impl FnMut(String) + 'static,
+    ) -> Option<WorkerClient> {
         let opts = web_sys::WorkerOptions::new();
         opts.set_type(web_sys::WorkerType::Module);
         let worker = web_sys::Worker::new_with_options(SCRIPT, &opts).ok()?;
-        let mut on_reply = on_reply;
         let on_message =
             Closure::<dyn FnMut(web_sys::MessageEvent)>::new(move |ev: web_sys::MessageEvent| {
                 if let Some(reply) = Reply::from_message(&ev.data()) {
                     on_reply(reply);
                 }
             });
+        let on_error = Closure::<dyn FnMut(web_sys::Event)>::new(move |ev: web_sys::Event| {
+            let text = get(&ev, "message")
+                .as_string()
+                .unwrap_or_else(|| "the worker failed to start".into());
+            on_error(text);
+        });
         worker.set_onmessage(Some(on_message.as_ref().unchecked_ref()));
+        worker.set_onerror(Some(on_error.as_ref().unchecked_ref()));
         Some(WorkerClient {
             worker,
             _on_message: on_message,
+            _on_error: on_error,
         })
     }
 
