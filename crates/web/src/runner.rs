@@ -3,9 +3,9 @@
 //! exact runs to the [`WorkerClient`] (or computes them here when there is none), puts each
 //! answer in the [`Lab`] and has the [`Render`]er draw it.
 //!
-//! One cycle, in order: [`Runner::edit`] → [`Runner::run_preview`] (a task) →
-//! [`Runner::on_exact_timer`] → [`Runner::send_exact`] → [`Runner::on_reply`] →
-//! [`Runner::show`] → (the redraw finishes) [`Runner::count_run`].
+//! One cycle, in order: [`Runner::edit`] → `run_preview` (a task of its own) →
+//! `on_exact_timer` → `send_exact` → `on_reply` → `show` → (when the redraw finishes)
+//! `count_run`.
 
 use std::time::Duration;
 

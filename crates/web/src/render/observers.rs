@@ -1,5 +1,5 @@
 //! The browser's observers of the canvases: which are on screen (an `IntersectionObserver`, with
-//! a margin of half a screen) and what size each has (a `ResizeObserver`: reading
+//! a margin of half a screen, so that a canvas is drawn before it scrolls in) and what size each has (a `ResizeObserver`: reading
 //! `clientWidth` while drawing would force a layout of the page). They report to the renderer
 //! by plot; they decide nothing.
 
@@ -58,6 +58,9 @@ impl Observers {
             });
             let opts = web_sys::IntersectionObserverInit::new();
             opts.set_root_margin("50% 0px 50% 0px");
+            // The plots scroll in a pane of their own from 1000 px wide: its clip grows by the
+            // same margin (`scrollMargin`; a browser without it ignores it).
+            crate::browser::set(&opts, "scrollMargin", &"50% 0px 50% 0px".into());
             web_sys::IntersectionObserver::new_with_options(cb.as_ref().unchecked_ref(), &opts)
                 .ok()
                 .map(|obs| {
