@@ -37,6 +37,7 @@
 //! | the impedance the controller achieves (Section 16) | [`apparent`] |
 //! | parameters, presets, validation | [`params`] |
 //! | the paper's reported figures (Section 9) | [`paper`] |
+//! | deterministic sincos, tanh, exp for the hot loop | [`fastmath`] |
 //! | the colours of the page and the CLI's figures (no equation) | [`palette`] |
 
 pub mod apparent;
@@ -44,6 +45,7 @@ pub mod controller;
 pub mod dynamics;
 pub mod environment;
 pub mod error;
+pub mod fastmath;
 pub mod impedance;
 pub mod kinematics;
 pub mod metrics;
