@@ -38,6 +38,7 @@
 //! | parameters, presets, validation | [`params`] |
 //! | the paper's reported figures (Section 9) | [`paper`] |
 //! | deterministic sincos, tanh, exp for the hot loop | [`fastmath`] |
+//! | the colours of the page and the CLI's figures (no equation) | [`palette`] |
 
 pub mod apparent;
 pub mod controller;
@@ -49,6 +50,7 @@ pub mod impedance;
 pub mod kinematics;
 pub mod metrics;
 pub mod noise;
+pub mod palette;
 pub mod paper;
 pub mod params;
 pub mod record;

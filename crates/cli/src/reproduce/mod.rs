@@ -16,10 +16,12 @@ use std::path::Path;
 use std::process::ExitCode;
 
 use anyhow::{bail, Context, Result};
+use impedance_core::palette;
 use impedance_core::record::Column;
 use impedance_core::{paper, simulate, Metrics, Params, Sample, Scenario};
 use plotters::prelude::{RGBColor, SeriesLabelPosition};
 
+use crate::plot::rgb;
 use crate::progress;
 use crate::run_cmd::metrics_json;
 
@@ -35,15 +37,16 @@ pub const BEGIN: &str = "<!-- reproduce:begin -->";
 /// The marker that closes it.
 pub const END: &str = "<!-- reproduce:end -->";
 
-pub(crate) const BLUE: RGBColor = RGBColor(31, 119, 180);
-pub(crate) const ORANGE: RGBColor = RGBColor(255, 127, 14);
-pub(crate) const GREEN: RGBColor = RGBColor(44, 160, 44);
-pub(crate) const RED: RGBColor = RGBColor(214, 39, 40);
-pub(crate) const PURPLE: RGBColor = RGBColor(148, 103, 189);
-pub(crate) const GREY: RGBColor = RGBColor(127, 127, 127);
+// The page's palette (impedance_core::palette).
+pub(crate) const BLUE: RGBColor = rgb(palette::BLUE);
+pub(crate) const ORANGE: RGBColor = rgb(palette::ORANGE);
+pub(crate) const GREEN: RGBColor = rgb(palette::GREEN);
+pub(crate) const RED: RGBColor = rgb(palette::RED);
+pub(crate) const PURPLE: RGBColor = rgb(palette::PURPLE);
+pub(crate) const GREY: RGBColor = rgb(palette::GREY);
 
-pub(crate) const BROWN: RGBColor = RGBColor(140, 86, 75);
-pub(crate) const PINK: RGBColor = RGBColor(227, 119, 194);
+pub(crate) const BROWN: RGBColor = rgb(palette::BROWN);
+pub(crate) const PINK: RGBColor = rgb(palette::PINK);
 
 pub(crate) const WIDTH: u32 = 1400;
 pub(crate) const PANEL_H: u32 = 520;
