@@ -254,7 +254,7 @@ fn map_text(s: &mut String, map: &Sweep, rows: &[Row], coarse: &[Row]) {
     let failed = rows.iter().filter(|r| r.outcome.is_err()).count();
     let _ = writeln!(
         s,
-        "**Sim 1 over alpha x gamma.** A {}-run grid of the robust controller (47) in free space, alpha and gamma each log-spaced over two decades \
+        "**Sim 1 over alpha x gamma.** A grid of {} runs of the robust controller (47) in free space, alpha and gamma each log-spaced over two decades \
          (`{ALPHA}`, `{GAMMA}`), everything else as the paper (dt = 1e-4 s, 5 s). {failed} of {} runs fail.",
         rows.len(),
         rows.len()
@@ -295,7 +295,7 @@ fn map_text(s: &mut String, map: &Sweep, rows: &[Row], coarse: &[Row]) {
             s,
             "Settling is set by the product alpha gamma: the {never} runs that never come within 1 mm and the {late} that take more than 1 s all have alpha gamma <= {slow_max:.0}, \
              and every run with alpha gamma >= {fast_min:.0} settles within 1 s. Near the start (47) acts like a PD law of stiffness alpha gamma M^ on the error, \
-             and the unmodelled disturbance Td and friction leave a steady error that shrinks like 1 / (alpha gamma): below the boundary it exceeds 1 mm, or only creeps under it."
+             which fits a steady error against the unmodelled disturbance Td and friction that shrinks like 1 / (alpha gamma): below the boundary it exceeds 1 mm, or only creeps under it."
         );
     } else {
         let _ = writeln!(
