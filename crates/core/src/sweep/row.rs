@@ -5,64 +5,45 @@ use crate::error::SimError;
 use crate::metrics::Metrics;
 use crate::record::write_number;
 
-/// One metric column of a sweep: Section 12's metrics and `param_error_norm`, a pair flattened
-/// as `_1` and `_2` (`apparent_impedance` is not tabulated).
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
-#[allow(missing_docs)] // each variant is documented by its `name()`, `unit()` and `meaning()`
-pub enum Metric {
-    MaxErrorMm1,
-    MaxErrorMm2,
-    SettleTimeS1,
-    SettleTimeS2,
-    ForcePeakN,
-    ForceSteadyN,
-    ForceSteadyAnalyticN,
-    TorquePeakNm1,
-    TorquePeakNm2,
-    TorqueRmsNm1,
-    TorqueRmsNm2,
-    EtaFinal,
-    ParamErrorNorm,
+/// Declares [`Metric`], its variants in CSV order with their names, units and meanings, and
+/// [`Metric::ALL`]: one table, so the order is written once.
+macro_rules! metrics {
+    ($($variant:ident => ($name:literal, $unit:literal, $meaning:literal)),* $(,)?) => {
+        /// One metric column of a sweep: Section 12's metrics and `param_error_norm`, a pair
+        /// flattened as `_1` and `_2` (`apparent_impedance` is not tabulated).
+        #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+        #[allow(missing_docs)] // each variant is documented by its `name()`, `unit()` and `meaning()`
+        pub enum Metric {
+            $($variant),*
+        }
+
+        const NAMES: &[(&str, &str, &str)] = &[$(($name, $unit, $meaning)),*];
+
+        impl Metric {
+            /// Every metric column, in CSV order.
+            pub const ALL: [Metric; NAMES.len()] = [$(Metric::$variant),*];
+        }
+    };
 }
 
 #[rustfmt::skip]
-const NAMES: [(&str, &str, &str); 13] = [
-    ("max_error_mm_1", "mm", "max |e1| over the run"),
-    ("max_error_mm_2", "mm", "max |e2| over the run"),
-    ("settle_time_s_1", "s", "earliest t from which |e1| <= 1 mm (empty: never)"),
-    ("settle_time_s_2", "s", "earliest t from which |e2| <= 1 mm (empty: never)"),
-    ("force_peak_n", "N", "max fe1"),
-    ("force_steady_n", "N", "mean fe1 over the last second"),
-    ("force_steady_analytic_n", "N", "analytic steady contact force (empty: not defined)"),
-    ("torque_peak_nm_1", "N m", "max |tau1|"),
-    ("torque_peak_nm_2", "N m", "max |tau2|"),
-    ("torque_rms_nm_1", "N m", "rms of tau1"),
-    ("torque_rms_nm_2", "N m", "rms of tau2"),
-    ("eta_final", "N m", "eta (or eta^) at the last sample"),
-    ("param_error_norm", "", "|p(plant) - p(estimate)| over (59)'s five entries"),
-];
+metrics! {
+    MaxErrorMm1 => ("max_error_mm_1", "mm", "max |e1| over the run"),
+    MaxErrorMm2 => ("max_error_mm_2", "mm", "max |e2| over the run"),
+    SettleTimeS1 => ("settle_time_s_1", "s", "earliest t from which |e1| <= 1 mm (empty: never)"),
+    SettleTimeS2 => ("settle_time_s_2", "s", "earliest t from which |e2| <= 1 mm (empty: never)"),
+    ForcePeakN => ("force_peak_n", "N", "max fe1"),
+    ForceSteadyN => ("force_steady_n", "N", "mean fe1 over the last second"),
+    ForceSteadyAnalyticN => ("force_steady_analytic_n", "N", "analytic steady contact force (empty: not defined)"),
+    TorquePeakNm1 => ("torque_peak_nm_1", "N m", "max |tau1|"),
+    TorquePeakNm2 => ("torque_peak_nm_2", "N m", "max |tau2|"),
+    TorqueRmsNm1 => ("torque_rms_nm_1", "N m", "rms of tau1"),
+    TorqueRmsNm2 => ("torque_rms_nm_2", "N m", "rms of tau2"),
+    EtaFinal => ("eta_final", "N m", "eta (or eta^) at the last sample"),
+    ParamErrorNorm => ("param_error_norm", "", "|p(plant) - p(estimate)| over (59)'s five entries"),
+}
 
 impl Metric {
-    /// Every metric column, in CSV order.
-    pub const ALL: [Metric; 13] = {
-        use Metric::*;
-        [
-            MaxErrorMm1,
-            MaxErrorMm2,
-            SettleTimeS1,
-            SettleTimeS2,
-            ForcePeakN,
-            ForceSteadyN,
-            ForceSteadyAnalyticN,
-            TorquePeakNm1,
-            TorquePeakNm2,
-            TorqueRmsNm1,
-            TorqueRmsNm2,
-            EtaFinal,
-            ParamErrorNorm,
-        ]
-    };
-
     /// The column name (`"settle_time_s_1"`).
     pub fn name(self) -> &'static str {
         NAMES[self as usize].0
