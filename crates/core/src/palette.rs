@@ -78,6 +78,134 @@ pub const fn column(c: Column) -> Rgb {
     }
 }
 
+/// Viridis (matplotlib's) at nine stops, for maps of one number (a sweep's heatmap):
+/// perceptually even, readable in grey, and colour-blind safe.
+pub const VIRIDIS: [Rgb; 9] = [
+    Rgb(68, 1, 84),
+    Rgb(71, 44, 122),
+    Rgb(59, 81, 139),
+    Rgb(44, 113, 142),
+    Rgb(33, 144, 141),
+    Rgb(39, 173, 129),
+    Rgb(92, 200, 99),
+    Rgb(170, 220, 50),
+    Rgb(253, 231, 37),
+];
+
+/// The viridis colour of `f` in `[0, 1]` (clamped; not finite: the low end), interpolated
+/// linearly between [`VIRIDIS`]' stops.
+pub fn viridis(f: f64) -> Rgb {
+    let f = if f.is_finite() {
+        f.clamp(0.0, 1.0)
+    } else {
+        0.0
+    };
+    let x = f * (VIRIDIS.len() - 1) as f64;
+    let i = (x.floor() as usize).min(VIRIDIS.len() - 2);
+    let t = x - i as f64;
+    let (a, b) = (VIRIDIS[i], VIRIDIS[i + 1]);
+    let mix = |p: u8, q: u8| (f64::from(p) + (f64::from(q) - f64::from(p)) * t).round() as u8;
+    Rgb(mix(a.0, b.0), mix(a.1, b.1), mix(a.2, b.2))
+}
+
+/// The colour scale of a map: values to [`viridis`], linear, or logarithmic when every value is
+/// positive and they span more than two decades. `lo` and `hi` are in the scale's units (the
+/// values' log10 for a logarithmic scale).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ColorScale {
+    /// The low end, in scale units.
+    pub lo: f64,
+    /// The high end, in scale units (`> lo`).
+    pub hi: f64,
+    /// Logarithmic (base 10).
+    pub log: bool,
+}
+
+impl ColorScale {
+    /// The scale of these values (none finite: `[0, 1]`, linear; all equal: half a unit
+    /// either side).
+    pub fn of(values: impl Iterator<Item = f64> + Clone) -> ColorScale {
+        let finite = values.filter(|v| v.is_finite());
+        let lo = finite.clone().fold(f64::INFINITY, f64::min);
+        let hi = finite.fold(f64::NEG_INFINITY, f64::max);
+        if !lo.is_finite() {
+            return ColorScale {
+                lo: 0.0,
+                hi: 1.0,
+                log: false,
+            };
+        }
+        let log = lo > 0.0 && hi / lo > 100.0;
+        let (lo, hi) = if log {
+            (libm::log10(lo), libm::log10(hi))
+        } else {
+            (lo, hi)
+        };
+        let (lo, hi) = if hi > lo {
+            (lo, hi)
+        } else {
+            (lo - 0.5, hi + 0.5)
+        };
+        ColorScale { lo, hi, log }
+    }
+
+    /// A value in the scale's units (its log10 on a logarithmic scale).
+    pub fn fwd(self, v: f64) -> f64 {
+        if self.log {
+            libm::log10(v)
+        } else {
+            v
+        }
+    }
+
+    /// A value in the scale's units back to the value.
+    pub fn inv(self, u: f64) -> f64 {
+        if self.log {
+            libm::pow(10.0, u)
+        } else {
+            u
+        }
+    }
+
+    /// Where a value lies on the scale, 0 at `lo` and 1 at `hi` (not clamped).
+    pub fn fraction(self, v: f64) -> f64 {
+        (self.fwd(v) - self.lo) / (self.hi - self.lo)
+    }
+
+    /// The colour of a value.
+    pub fn color(self, v: f64) -> Rgb {
+        viridis(self.fraction(v))
+    }
+
+    /// Whether the colour of `v` is light (dark text on it), in the upper 40 % of the scale.
+    pub fn light(self, v: f64) -> bool {
+        self.fraction(v) > 0.6
+    }
+
+    /// The labelled ticks of a logarithmic scale, in its units: 1, 2 and 5 times the powers of
+    /// ten within `[lo, hi]`, or the powers alone when that is more than ten.
+    pub fn log_ticks(self) -> Vec<f64> {
+        let (lo, hi) = (self.lo, self.hi);
+        let decades = (lo.floor() as i32)..=(hi.ceil() as i32);
+        let within = |m: &[f64]| -> Vec<f64> {
+            decades
+                .clone()
+                .flat_map(|d| {
+                    m.iter()
+                        .map(move |k| libm::log10(k * libm::pow(10.0, f64::from(d))))
+                })
+                .filter(|v| *v >= lo - 1e-9 && *v <= hi + 1e-9)
+                .collect()
+        };
+        let dense = within(&[1.0, 2.0, 5.0]);
+        if dense.len() <= 10 {
+            dense
+        } else {
+            within(&[1.0])
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -99,5 +227,27 @@ mod tests {
         assert_ne!(column(Column::X1), column(Column::Xd1));
         assert_ne!(column(Column::E1), column(Column::E2));
         assert_eq!(BLUE.css(), "rgb(0,92,200)");
+    }
+
+    #[test]
+    fn viridis_and_the_colour_scale() {
+        assert_eq!(viridis(0.0), VIRIDIS[0]);
+        assert_eq!(viridis(1.0), VIRIDIS[8]);
+        assert_eq!(viridis(f64::NAN), VIRIDIS[0]);
+        assert_eq!(viridis(2.0), VIRIDIS[8]);
+        let lin = ColorScale::of([1.0, 3.0, f64::NAN, 2.0].into_iter());
+        assert_eq!((lin.lo, lin.hi, lin.log), (1.0, 3.0, false));
+        assert_eq!(lin.fraction(2.0), 0.5);
+        assert!(lin.light(3.0) && !lin.light(1.5));
+        let log = ColorScale::of([0.01, 10.0].into_iter());
+        assert!(log.log);
+        assert!((log.lo + 2.0).abs() < 1e-12 && (log.hi - 1.0).abs() < 1e-12);
+        assert!((log.inv(log.fwd(0.5)) - 0.5).abs() < 1e-12);
+        let ticks = log.log_ticks();
+        assert_eq!(ticks.len(), 10, "{ticks:?}");
+        let one = ColorScale::of([4.0, 4.0].into_iter());
+        assert_eq!((one.lo, one.hi), (3.5, 4.5));
+        let none = ColorScale::of(std::iter::empty());
+        assert_eq!((none.lo, none.hi, none.log), (0.0, 1.0, false));
     }
 }

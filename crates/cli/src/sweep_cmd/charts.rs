@@ -11,8 +11,9 @@ use plotters::prelude::*;
 
 use super::{nominal_metrics, Cell};
 use crate::plot::{
-    figure, nice_ticks, register_font, tick_label, Band, Panel, Series, TickedAxis, FAMILY,
+    figure, nice_ticks, register_font, rgb, tick_label, Band, Panel, Series, TickedAxis, FAMILY,
 };
+use impedance_core::palette::{self, ColorScale};
 
 const BLUE: RGBColor = RGBColor(31, 119, 180);
 const GREY: RGBColor = RGBColor(150, 150, 150);
@@ -20,79 +21,9 @@ const FAILED: RGBColor = RGBColor(232, 232, 232);
 const NULL: RGBColor = RGBColor(70, 70, 70);
 const CROSS: RGBColor = RGBColor(214, 39, 40);
 
-/// Viridis at nine stops (matplotlib's), interpolated linearly.
-const VIRIDIS: [(u8, u8, u8); 9] = [
-    (68, 1, 84),
-    (71, 44, 122),
-    (59, 81, 139),
-    (44, 113, 142),
-    (33, 144, 141),
-    (39, 173, 129),
-    (92, 200, 99),
-    (170, 220, 50),
-    (253, 231, 37),
-];
-
-/// The colour of `f` in `[0, 1]`.
+/// The colour of `f` in `[0, 1]` ([`palette::viridis`], the page's too).
 pub fn viridis(f: f64) -> RGBColor {
-    let f = if f.is_finite() {
-        f.clamp(0.0, 1.0)
-    } else {
-        0.0
-    };
-    let x = f * (VIRIDIS.len() - 1) as f64;
-    let i = (x.floor() as usize).min(VIRIDIS.len() - 2);
-    let t = x - i as f64;
-    let (a, b) = (VIRIDIS[i], VIRIDIS[i + 1]);
-    let mix = |p: u8, q: u8| (f64::from(p) + (f64::from(q) - f64::from(p)) * t).round() as u8;
-    RGBColor(mix(a.0, b.0), mix(a.1, b.1), mix(a.2, b.2))
-}
-
-/// The colour scale of a set of values: linear, or logarithmic when every value is positive and
-/// they span more than two decades.
-#[derive(Clone, Copy, Debug)]
-struct ColorScale {
-    lo: f64,
-    hi: f64,
-    log: bool,
-}
-
-impl ColorScale {
-    fn of(values: impl Iterator<Item = f64> + Clone) -> ColorScale {
-        let lo = values.clone().fold(f64::INFINITY, f64::min);
-        let hi = values.fold(f64::NEG_INFINITY, f64::max);
-        if !lo.is_finite() {
-            return ColorScale {
-                lo: 0.0,
-                hi: 1.0,
-                log: false,
-            };
-        }
-        let log = lo > 0.0 && hi / lo > 100.0;
-        let (lo, hi) = if log {
-            (lo.log10(), hi.log10())
-        } else {
-            (lo, hi)
-        };
-        let (lo, hi) = if hi > lo {
-            (lo, hi)
-        } else {
-            (lo - 0.5, hi + 0.5)
-        };
-        ColorScale { lo, hi, log }
-    }
-
-    fn fwd(self, v: f64) -> f64 {
-        if self.log {
-            v.log10()
-        } else {
-            v
-        }
-    }
-
-    fn color(self, v: f64) -> RGBColor {
-        viridis((self.fwd(v) - self.lo) / (self.hi - self.lo))
-    }
+    rgb(palette::viridis(f))
 }
 
 /// A number in about three significant digits, for cells and ticks.
@@ -245,9 +176,8 @@ fn heatmap(
         let rect = [(i - 0.5, j - 0.5), (i + 0.5, j + 0.5)];
         let (fill, text, ink) = match *cell {
             Cell::Value(v) => {
-                let c = scale.color(v);
-                let light = scale.fwd(v) > scale.lo + 0.6 * (scale.hi - scale.lo);
-                (c, short(v), if light { BLACK } else { WHITE })
+                let c = rgb(scale.color(v));
+                (c, short(v), if scale.light(v) { BLACK } else { WHITE })
             }
             Cell::Null => (NULL, "-".to_string(), WHITE),
             Cell::Failed => (FAILED, String::new(), BLACK),
@@ -306,25 +236,6 @@ fn heatmap(
     Ok(())
 }
 
-/// Ticks of a log colour scale (in log10 units): 1, 2 and 5 times the powers of ten within
-/// `[lo, hi]`, or the powers alone when that is too many.
-fn log_ticks(lo: f64, hi: f64) -> Vec<f64> {
-    let decades = (lo.floor() as i32)..=(hi.ceil() as i32);
-    let within = |m: &[f64]| -> Vec<f64> {
-        decades
-            .clone()
-            .flat_map(|d| m.iter().map(move |k| (k * 10f64.powi(d)).log10()))
-            .filter(|v| *v >= lo - 1e-9 && *v <= hi + 1e-9)
-            .collect()
-    };
-    let dense = within(&[1.0, 2.0, 5.0]);
-    if dense.len() <= 10 {
-        dense
-    } else {
-        within(&[1.0])
-    }
-}
-
 /// The colour bar of a heatmap, labelled in the metric's values.
 fn colour_bar<DB: DrawingBackend>(
     area: &DrawingArea<DB, plotters::coord::Shift>,
@@ -335,7 +246,7 @@ where
     DB::ErrorType: 'static,
 {
     let ticks = if scale.log {
-        log_ticks(scale.lo, scale.hi)
+        scale.log_ticks()
     } else {
         nice_ticks(scale.lo, scale.hi, 8)
     };
@@ -367,7 +278,7 @@ where
         .label_style((FAMILY, 16))
         .y_label_formatter(&|v| {
             if log {
-                short(10f64.powf(*v))
+                short(scale.inv(*v))
             } else {
                 tick_label(*v, step)
             }
