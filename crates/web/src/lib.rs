@@ -33,6 +33,7 @@ pub mod render;
 pub mod runner;
 pub mod scheduler;
 pub mod state;
+pub mod sweep;
 pub mod telemetry;
 pub mod worker;
 

@@ -1,9 +1,41 @@
 //! The page's URL query: every parameter under its dotted name (MODEL.md Section 11), values
 //! parsed like the CLI's `--set` (JSON, else a string). Reading never fails: a bad field gives a
 //! message and keeps that field's default.
+//!
+//! Other parts of the page keep their own fields in the same URL under a prefix of
+//! [`SECTIONS`] (the sweep: [`crate::sweep::url`]): [`read`] leaves them to their reader, and
+//! [`write`] appends the text they last gave [`set_section`], so that the page's one URL holds
+//! them all whoever writes it.
+
+use std::cell::RefCell;
 
 use impedance_core::params::path;
 use impedance_core::{Params, ParamsBuilder};
+
+/// The prefixes of the URL fields that are not parameters, read by their own modules.
+pub const SECTIONS: &[&str] = &[crate::sweep::url::PREFIX];
+
+thread_local! {
+    /// Each section's query text, by prefix (the page has one URL, as it has one thread).
+    static SECTION_TEXT: RefCell<Vec<(&'static str, String)>> = const { RefCell::new(Vec::new()) };
+}
+
+/// Sets the query text of the section `prefix` (without a leading `&`; empty: none), appended by
+/// [`write`] from now on.
+pub fn set_section(prefix: &'static str, text: String) {
+    SECTION_TEXT.with(|s| {
+        let mut s = s.borrow_mut();
+        s.retain(|(p, _)| *p != prefix);
+        if !text.is_empty() {
+            s.push((prefix, text));
+        }
+    });
+}
+
+/// Whether a query field belongs to a section rather than to the parameters.
+pub fn in_section(key: &str) -> bool {
+    SECTIONS.iter().any(|p| key.starts_with(p))
+}
 
 /// Decodes `application/x-www-form-urlencoded` text (`+` is a space, `%XX` a byte). Invalid
 /// escapes are kept as written; invalid UTF-8 is replaced.
@@ -81,7 +113,10 @@ pub fn read(pairs: &[(String, String)]) -> (Params, Vec<String>) {
             )),
         }
     }
-    for (k, v) in pairs.iter().filter(|(k, _)| k != "scenario") {
+    for (k, v) in pairs
+        .iter()
+        .filter(|(k, _)| k != "scenario" && !in_section(k))
+    {
         let mut b = builder.clone();
         let default = builder
             .build()
@@ -106,7 +141,8 @@ fn default_text(p: &Params, path: &str) -> Option<String> {
     Some(format!("the default {}", short(&path::value_text(&v))))
 }
 
-/// The query that reproduces `p`: the scenario, then every field that differs from its preset.
+/// The query that reproduces `p`: the scenario, then every field that differs from its preset,
+/// then the sections' text ([`set_section`]).
 pub fn write(p: &Params) -> String {
     let now = path::leaves(p);
     let base = path::leaves(&Params::preset(p.scenario));
@@ -120,6 +156,12 @@ pub fn write(p: &Params) -> String {
         out.push('=');
         out.push_str(&percent_encode(&path::value_text(v)));
     }
+    SECTION_TEXT.with(|s| {
+        for (_, text) in s.borrow().iter() {
+            out.push('&');
+            out.push_str(text);
+        }
+    });
     out
 }
 
@@ -189,6 +231,20 @@ mod tests {
         assert!(m.is_empty(), "{m:?}");
         assert_eq!(r, p);
         assert_eq!(write(&Params::preset(Scenario::Paper2)), "scenario=paper-2");
+    }
+
+    #[test]
+    fn sections_are_left_to_their_readers_and_written_after_the_parameters() {
+        let (p, m) = read_str("scenario=paper-3&sweep.x=anything&controller.gamma=40");
+        assert!(m.is_empty(), "{m:?}");
+        assert_eq!(p.controller.gamma, 40.0);
+        set_section("sweep.", "sweep.mode=grid".into());
+        assert_eq!(
+            write(&p),
+            "scenario=paper-3&controller.gamma=40.0&sweep.mode=grid"
+        );
+        set_section("sweep.", String::new());
+        assert_eq!(write(&p), "scenario=paper-3&controller.gamma=40.0");
     }
 
     #[test]

@@ -1,0 +1,222 @@
+//! One sweep as its workers receive it, and the work of one cell (pure, tested natively; the
+//! Web Workers run it through [`crate::SweepJob`]).
+//!
+//! The page sends each worker the same [`Spec`]: the base parameters as JSON (as `impedance-lab
+//! run --params` reads them) and the plan in the CLI's own words (`--grid` axes, `--sample`
+//! draws, `--runs`, `--seed`). A worker rebuilds the core's [`Sweep`] from it, so the page, each
+//! worker and `impedance-lab sweep` compute the same rows from the same code.
+
+use impedance_core::sweep::{Axis, Draw, Plan, Sweep};
+use impedance_core::Params;
+use serde_json::{json, Value};
+
+use super::cells::FailureKind;
+use super::family;
+
+/// The most columns of a Monte Carlo trace (the widest canvas, in device pixels).
+pub const MAX_COLUMNS: usize = 4096;
+
+/// A sweep and what each worker sends back per run.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Spec {
+    /// The base setup.
+    pub base: Params,
+    /// The plan.
+    pub plan: Plan,
+    /// Monte Carlo: the columns of each run's trace ([`family::trace`]); 0 for none.
+    pub columns: usize,
+}
+
+fn texts(v: &Value, key: &str) -> Result<Vec<String>, String> {
+    match v.get(key) {
+        None => Ok(Vec::new()),
+        Some(Value::Array(a)) => a
+            .iter()
+            .map(|s| {
+                s.as_str()
+                    .map(str::to_string)
+                    .ok_or_else(|| format!("`{key}`: a list of texts"))
+            })
+            .collect(),
+        Some(_) => Err(format!("`{key}`: a list of texts")),
+    }
+}
+
+impl Spec {
+    /// The spec as JSON text: `{"params": {...}, "grid": ["path=start:stop:count", ...]}` or
+    /// `{"params": {...}, "runs": N, "seed": S, "sample": ["path=uniform:lo:hi", ...]}`, with
+    /// `"columns"`.
+    pub fn to_json(&self) -> String {
+        let params: Value = serde_json::from_str(&self.base.to_json()).unwrap_or(Value::Null);
+        let mut v = json!({ "params": params, "columns": self.columns });
+        match &self.plan {
+            Plan::Grid(axes) => {
+                v["grid"] = axes.iter().map(Axis::to_string).collect();
+            }
+            Plan::MonteCarlo { runs, seed, draws } => {
+                v["runs"] = json!(runs);
+                v["seed"] = json!(seed);
+                v["sample"] = draws.iter().map(Draw::to_string).collect();
+            }
+        }
+        v.to_string()
+    }
+
+    /// Reads [`Spec::to_json`]'s text; every part is checked as the CLI checks it.
+    pub fn from_json(text: &str) -> Result<Spec, String> {
+        let v: Value = serde_json::from_str(text).map_err(|e| format!("sweep spec: {e}"))?;
+        let params = v.get("params").ok_or("sweep spec: no `params`")?;
+        let base = Params::from_json(&params.to_string()).map_err(|e| e.to_string())?;
+        let grid = texts(&v, "grid")?;
+        let sample = texts(&v, "sample")?;
+        let plan = if sample.is_empty() {
+            let axes = grid
+                .iter()
+                .map(|g| Axis::parse(g))
+                .collect::<Result<Vec<_>, _>>()
+                .map_err(|e| e.to_string())?;
+            Plan::Grid(axes)
+        } else {
+            let draws = sample
+                .iter()
+                .map(|s| Draw::parse(s))
+                .collect::<Result<Vec<_>, _>>()
+                .map_err(|e| e.to_string())?;
+            let runs = v
+                .get("runs")
+                .and_then(Value::as_u64)
+                .ok_or("sweep spec: `runs`")?;
+            let seed = v
+                .get("seed")
+                .and_then(Value::as_u64)
+                .ok_or("sweep spec: `seed`")?;
+            Plan::MonteCarlo { runs, seed, draws }
+        };
+        let columns = v.get("columns").and_then(Value::as_u64).unwrap_or(0);
+        let columns = usize::try_from(columns)
+            .unwrap_or(MAX_COLUMNS)
+            .min(MAX_COLUMNS);
+        Ok(Spec {
+            base,
+            plan,
+            columns,
+        })
+    }
+}
+
+/// What a worker sends back for one run.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Output {
+    /// The run's CSV row ([`impedance_core::sweep::Row::to_csv`]), without the newline.
+    pub line: String,
+    /// Why it failed, if it did.
+    pub failure: Option<FailureKind>,
+    /// Its trace ([`family::trace`]), empty when the spec asks for none or the run failed.
+    pub trace: Vec<f64>,
+}
+
+/// One sweep, ready to compute any of its runs.
+#[derive(Clone, Debug)]
+pub struct Job {
+    sweep: Sweep,
+    columns: usize,
+}
+
+impl Job {
+    /// The job of a spec.
+    pub fn new(spec: Spec) -> Result<Job, String> {
+        let sweep = Sweep::new(spec.base, spec.plan).map_err(|e| e.to_string())?;
+        Ok(Job {
+            sweep,
+            columns: spec.columns,
+        })
+    }
+
+    /// The sweep.
+    pub fn sweep(&self) -> &Sweep {
+        &self.sweep
+    }
+
+    /// Computes run `index` (`None` past the sweep's end).
+    pub fn run(&self, index: u64) -> Option<Output> {
+        if index >= self.sweep.len() {
+            return None;
+        }
+        let mut trace = Vec::new();
+        let t_end = self.sweep.base().sim.duration;
+        let row = self.sweep.run_with(index, |run| {
+            if self.columns > 0 {
+                trace = family::trace(run, t_end, self.columns);
+            }
+        });
+        let mut line = row.to_csv();
+        line.truncate(line.trim_end_matches('\n').len());
+        Some(Output {
+            line,
+            failure: row.outcome.as_ref().err().map(FailureKind::of),
+            trace,
+        })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::sweep::settings::{Mode, Settings};
+    use impedance_core::Scenario;
+
+    #[test]
+    fn a_spec_round_trips_through_its_json() {
+        let base = Params::preset(Scenario::Paper3);
+        for mode in Mode::ALL {
+            let s = Settings {
+                mode,
+                ..Settings::default()
+            };
+            let spec = Spec {
+                base: base.clone(),
+                plan: s.plan(&base).unwrap(),
+                columns: 321,
+            };
+            let back = Spec::from_json(&spec.to_json()).unwrap();
+            assert_eq!(back, spec, "{mode:?}");
+        }
+        assert!(Spec::from_json("{}").is_err());
+        assert!(Spec::from_json("nope").is_err());
+        let bad = r#"{"params": {}, "grid": ["controller.gamma=1:2"]}"#;
+        assert!(Spec::from_json(bad).unwrap_err().contains("grid axis"));
+        let bad = r#"{"params": {}, "grid": "x"}"#;
+        assert!(Spec::from_json(bad).is_err());
+        let huge = r#"{"params": {}, "grid": ["controller.gamma=1:2:2"], "columns": 99999999}"#;
+        assert_eq!(Spec::from_json(huge).unwrap().columns, MAX_COLUMNS);
+    }
+
+    #[test]
+    fn a_cell_is_the_cores_row() {
+        let mut base = Params::preset(Scenario::Paper3);
+        base.sim.duration = 0.3;
+        base.sim.dt = 1e-3;
+        let s = Settings {
+            mode: Mode::MonteCarlo,
+            ..Settings::default()
+        };
+        let spec = Spec {
+            base: base.clone(),
+            plan: s.plan(&base).unwrap(),
+            columns: 50,
+        };
+        let job = Job::new(Spec::from_json(&spec.to_json()).unwrap()).unwrap();
+        let out = job.run(3).unwrap();
+        let row = job.sweep().run(3);
+        assert_eq!(format!("{}\n", out.line), row.to_csv());
+        assert_eq!(out.trace.len(), 300);
+        assert!(job.run(job.sweep().len()).is_none());
+        let grid = Job::new(Spec {
+            base: base.clone(),
+            plan: Settings::default().plan(&base).unwrap(),
+            columns: 0,
+        })
+        .unwrap();
+        assert!(grid.run(0).unwrap().trace.is_empty());
+    }
+}

@@ -1,0 +1,24 @@
+//! The Sweep panel's logic: many runs of one base setup on a pool of Web Workers, drawn as a
+//! heatmap (a grid over one or two sliders) or as a family of curves with its envelope (Monte
+//! Carlo arms), MODEL.md Section 17. The rows are the core's ([`impedance_core::sweep`]), so the
+//! page's cells are `impedance-lab sweep`'s, byte for byte.
+//!
+//! | file | its one job |
+//! |---|---|
+//! | [`settings`] | what the panel asks for, and the core's plan of it (pure) |
+//! | [`url`] | the sweep's fields of the URL (pure) |
+//! | [`job`] | the spec a worker receives and the work of one cell (pure; the workers run it) |
+//! | [`dispatch`] | which worker computes which cells (pure) |
+//! | [`cells`] | the cells as they arrive, read back from their CSV rows (pure) |
+//! | [`map`] | the heatmap's geometry: index to cell, a click to a cell (pure) |
+//! | [`family`] | a Monte Carlo run reduced to the canvas' columns, and the envelope (pure) |
+
+pub mod cells;
+pub mod dispatch;
+pub mod family;
+pub mod job;
+pub mod map;
+pub mod settings;
+pub mod url;
+
+pub use settings::{Measure, Mode, Settings};
