@@ -16,6 +16,7 @@
 //! | [`export`] | CSV, JSON and PNG downloads |
 //! | [`components`] | the panels of the page |
 //! | [`telemetry`] | the test contract `window.__impedanceLab` |
+//! | [`sweep`], [`pool`] | the Sweep panel: a map or Monte Carlo arms over a pool of Web Workers ([`SweepJob`] is their work) |
 //! | [`controls`], [`query`], [`flat`] | the slider table, the URL query, runs as flat arrays (pure) |
 //! | [`browser`] | the clock and object properties, shared by the modules above |
 //! | [`app`] | the composition root |
@@ -28,6 +29,7 @@ pub mod export;
 pub mod flat;
 pub mod playback;
 pub mod plot;
+pub mod pool;
 pub mod query;
 pub mod render;
 pub mod runner;
@@ -72,4 +74,44 @@ pub fn simulate_flat(params_json: &str) -> Result<Vec<f64>, JsValue> {
     impedance_core::simulate(&p)
         .map(|r| flat::flatten(&r))
         .map_err(|e| JsValue::from_str(&state::describe(&e)))
+}
+
+/// One sweep in a sweep worker (`web/sweep-worker.js`): built once from the page's spec
+/// ([`sweep::job::Spec`] as JSON), then asked for one run at a time.
+#[wasm_bindgen]
+pub struct SweepJob(sweep::job::Job);
+
+#[wasm_bindgen]
+impl SweepJob {
+    /// The job of a spec.
+    ///
+    /// # Errors
+    /// The spec's error, as text (a bad axis, draw or parameter).
+    #[wasm_bindgen(constructor)]
+    pub fn new(spec_json: &str) -> Result<SweepJob, JsValue> {
+        sweep::job::Spec::from_json(spec_json)
+            .and_then(sweep::job::Job::new)
+            .map(SweepJob)
+            .map_err(|e| JsValue::from_str(&e))
+    }
+
+    /// Computes run `index`: `{ line, failure, trace }` (the CSV row, why it failed or
+    /// `undefined`, a `Float64Array` of its trace).
+    ///
+    /// # Errors
+    /// An index that is not a run of the sweep.
+    pub fn run(&self, index: f64) -> Result<JsValue, JsValue> {
+        let out = (index >= 0.0 && index.fract() == 0.0)
+            .then(|| self.0.run(index as u64))
+            .flatten()
+            .ok_or_else(|| JsValue::from_str(&format!("{index} is not a run of this sweep")))?;
+        let o: JsValue = js_sys::Object::new().into();
+        browser::set(&o, "line", &JsValue::from_str(&out.line));
+        if let Some(f) = out.failure {
+            browser::set(&o, "failure", &JsValue::from_str(f.name()));
+        }
+        let trace = js_sys::Float64Array::from(out.trace.as_slice());
+        browser::set(&o, "trace", &trace);
+        Ok(o)
+    }
 }
