@@ -1,5 +1,6 @@
-//! The composition root: reads the URL, creates the state, the renderer and the runner, gives
-//! them to the components through context, installs the test contract and mounts the page.
+//! The composition root: reads the URL, creates the state, the renderer, the runner and the
+//! sweep, gives them to the components through context, installs the test contract and mounts
+//! the page.
 
 use std::time::Duration;
 
@@ -10,6 +11,7 @@ use crate::query;
 use crate::render::Render;
 use crate::runner::Runner;
 use crate::state::Lab;
+use crate::sweep::{self, Sweeper};
 use crate::telemetry;
 
 /// Mounts the page into `<body>` and starts the first run.
@@ -17,7 +19,10 @@ pub fn start() {
     let search = web_sys::window()
         .and_then(|w| w.location().search().ok())
         .unwrap_or_default();
-    let (params, messages) = query::read(&query::pairs(&search));
+    let pairs = query::pairs(&search);
+    let (params, mut messages) = query::read(&pairs);
+    let (sweep_settings, sweep_messages) = sweep::url::read(&pairs);
+    messages.extend(sweep_messages);
     if let Some(el) = web_sys::window()
         .and_then(|w| w.document())
         .and_then(|d| d.get_element_by_id("loading"))
@@ -32,6 +37,9 @@ pub fn start() {
         render.provide();
         runner.provide();
         telemetry::install(lab, move || runner.idle());
+        let sweeper = Sweeper::new(lab, runner, sweep_settings);
+        sweeper.provide();
+        sweeper.install_telemetry();
         // Once the page is built: watch the canvases, then run.
         set_timeout(
             move || {

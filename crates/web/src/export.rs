@@ -33,7 +33,7 @@ fn download(name: &str, href: &str) {
 }
 
 /// Downloads `text` as a file `name` of type `mime`.
-fn download_text(name: &str, text: &str, mime: &str) -> Result<(), String> {
+pub(crate) fn download_text(name: &str, text: &str, mime: &str) -> Result<(), String> {
     let parts = js_sys::Array::of1(&JsValue::from_str(text));
     let opts = web_sys::BlobPropertyBag::new();
     opts.set_type(mime);

@@ -18,6 +18,27 @@
 //! | `refineMs` | number[] | per exact run: its simulation plus drawing time, ms |
 //! | `idle()` | function → bool | nothing queued, armed, computing or left to draw: the page shows the final run of its parameters |
 //! | `shownParam(path)` | function → string or null | the value (JSON text) at a dotted path of the parameters of the run on screen; `null` before a run or for an unknown path |
+//! | `sweep` | object | the Sweep panel ([`crate::sweep`]), see below |
+//!
+//! The `sweep` object:
+//!
+//! | field | type | meaning |
+//! |---|---|---|
+//! | `state` | string | `idle` (no sweep on screen), `running`, `done`, `cancelled`, `failed` |
+//! | `mode` | string | `grid` or `montecarlo` |
+//! | `done`, `total`, `failed` | number | cells arrived, cells in all, cells whose run failed |
+//! | `workers` | number | the pool's running Web Workers (they stay between sweeps; a cancel terminates them: 0; 0 too when the cells are computed on the page's own thread) |
+//! | `ms` | number or null | from the click on Start (its event's time stamp) to the last cell's arrival, or to the cancel; `null` while running |
+//! | `drawnMs` | number or null | from the click on Start to the canvases drawn with every cell |
+//! | `draws` | number | finished draws of the sweep's canvases |
+//! | `drawnCells` | number[] | per draw of this sweep, how many cells it showed (the first draws come while cells arrive) |
+//! | `curves` | number | Monte Carlo: the arms drawn as lines (the envelope covers every arm that ran) |
+//! | `shape` | object or null | a grid's `{ nx, ny }` (cells across, up; `ny` 1 for one axis); `null` for Monte Carlo |
+//! | `frame` | object or null | the map's plotting area in CSS pixels of its canvas (`canvas[data-sweep-plot="map"]`): `{ left, top, width, height }`; cell `(i, j)` spans `width / nx` from `left + i width / nx`, row `j` counted up from the bottom |
+//! | `selected` | number or null | the run index of the cell loaded into the main view |
+//! | `message` | string or null | why the sweep failed, or a note |
+//! | `csv()` | function → string or null | the sweep's rows as `impedance-lab sweep --out` writes them, once every cell arrived |
+//! | `envelope()` | function → object or null | Monte Carlo: `{ columns, tEnd, runs, x1: { min, mean, max }, fe1: { ... } }`, each an array of one number per column (`null` where a column has no sample); column `c` holds the samples with `floor(t / tEnd × columns) = c` (the last sample in the last column) |
 //!
 //! A redraw counts once when its last canvas is drawn: an exact run draws the on-screen canvases
 //! at once and the others one per task; pinning and unpinning redraw every canvas.
@@ -32,6 +53,8 @@ use crate::browser::{get, set};
 use crate::plot::PlotKind;
 use crate::render::Reason;
 use crate::state::{Lab, Timings};
+use crate::sweep::family::Band;
+use crate::sweep::map::Frame;
 
 /// The global object's name.
 pub const NAME: &str = "__impedanceLab";
@@ -119,7 +142,153 @@ pub fn install(lab: Lab, idle: impl Fn() -> bool + 'static) {
             .map_or(JsValue::NULL, |v| JsValue::from_str(&path::value_text(&v)))
     });
     set(&o, "shownParam", &shown.into_js_value());
+    set(&o, "sweep", &js_sys::Object::new());
     set(&w, NAME, &o);
+    sweep(&SweepReport::default());
+}
+
+/// The `sweep` field's facts (see the table above).
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct SweepReport {
+    /// `state`.
+    pub state: &'static str,
+    /// `mode`.
+    pub mode: &'static str,
+    /// `done`.
+    pub done: u64,
+    /// `total`.
+    pub total: u64,
+    /// `failed`.
+    pub failed: u64,
+    /// `workers`.
+    pub workers: usize,
+    /// `ms`.
+    pub ms: Option<f64>,
+    /// `drawnMs`.
+    pub drawn_ms: Option<f64>,
+    /// `draws`.
+    pub draws: u64,
+    /// `drawnCells`.
+    pub drawn_cells: Vec<u64>,
+    /// `curves`.
+    pub curves: usize,
+    /// `shape`: `(nx, ny)`.
+    pub shape: Option<(u32, u32)>,
+    /// `frame`, CSS pixels.
+    pub frame: Option<Frame>,
+    /// `selected`.
+    pub selected: Option<u64>,
+    /// `message`.
+    pub message: Option<String>,
+}
+
+fn number_or_null(v: Option<f64>) -> JsValue {
+    v.filter(|x| x.is_finite())
+        .map_or(JsValue::NULL, JsValue::from_f64)
+}
+
+/// Publishes the sweep's facts in `window.__impedanceLab.sweep`.
+pub fn sweep(r: &SweepReport) {
+    let Some(o) = lab_object() else { return };
+    let s = get(&o, "sweep");
+    if !s.is_object() {
+        return;
+    }
+    set(
+        &s,
+        "state",
+        &(if r.state.is_empty() { "idle" } else { r.state }).into(),
+    );
+    set(
+        &s,
+        "mode",
+        &(if r.mode.is_empty() { "grid" } else { r.mode }).into(),
+    );
+    set(&s, "done", &(r.done as f64).into());
+    set(&s, "total", &(r.total as f64).into());
+    set(&s, "failed", &(r.failed as f64).into());
+    set(&s, "workers", &(r.workers as f64).into());
+    set(&s, "ms", &number_or_null(r.ms));
+    set(&s, "drawnMs", &number_or_null(r.drawn_ms));
+    set(&s, "draws", &(r.draws as f64).into());
+    let cells: js_sys::Array = r
+        .drawn_cells
+        .iter()
+        .map(|&n| JsValue::from_f64(n as f64))
+        .collect();
+    set(&s, "drawnCells", &cells);
+    set(&s, "curves", &(r.curves as f64).into());
+    let shape = r.shape.map_or(JsValue::NULL, |(nx, ny)| {
+        let v: JsValue = js_sys::Object::new().into();
+        set(&v, "nx", &nx.into());
+        set(&v, "ny", &ny.into());
+        v
+    });
+    set(&s, "shape", &shape);
+    let frame = r.frame.map_or(JsValue::NULL, |f| {
+        let v: JsValue = js_sys::Object::new().into();
+        set(&v, "left", &f.left.into());
+        set(&v, "top", &f.top.into());
+        set(&v, "width", &f.width.into());
+        set(&v, "height", &f.height.into());
+        v
+    });
+    set(&s, "frame", &frame);
+    set(
+        &s,
+        "selected",
+        &number_or_null(r.selected.map(|k| k as f64)),
+    );
+    let message = r
+        .message
+        .as_deref()
+        .map_or(JsValue::NULL, JsValue::from_str);
+    set(&s, "message", &message);
+}
+
+/// A Monte Carlo envelope for the test contract: columns, end time (s), and each signal's band
+/// by name.
+pub type EnvelopeView = (usize, f64, Vec<(&'static str, Band)>);
+
+/// Installs the sweep's functions: `csv()` (the rows once complete) and `envelope()` (the
+/// Monte Carlo envelope: columns, end time, runs, and a band per signal name).
+pub fn install_sweep(
+    csv: impl Fn() -> Option<String> + 'static,
+    envelope: impl Fn() -> Option<EnvelopeView> + 'static,
+) {
+    let Some(o) = lab_object() else { return };
+    let s = get(&o, "sweep");
+    if !s.is_object() {
+        return;
+    }
+    let csv = Closure::<dyn Fn() -> JsValue>::new(move || {
+        csv().map_or(JsValue::NULL, |t| JsValue::from_str(&t))
+    });
+    set(&s, "csv", &csv.into_js_value());
+    let envelope = Closure::<dyn Fn() -> JsValue>::new(move || {
+        let Some((columns, t_end, bands)) = envelope() else {
+            return JsValue::NULL;
+        };
+        let v: JsValue = js_sys::Object::new().into();
+        set(&v, "columns", &(columns as f64).into());
+        set(&v, "tEnd", &t_end.into());
+        set(
+            &v,
+            "runs",
+            &(bands.first().map_or(0, |(_, b)| b.runs) as f64).into(),
+        );
+        let array =
+            |xs: &[f64]| -> js_sys::Array { xs.iter().map(|&x| number_or_null(Some(x))).collect() };
+        for (name, band) in &bands {
+            let b: JsValue = js_sys::Object::new().into();
+            set(&b, "min", &array(&band.min));
+            set(&b, "mean", &array(&band.mean()));
+            set(&b, "max", &array(&band.max));
+            set(&v, name, &b);
+        }
+        v
+    });
+    set(&s, "envelope", &envelope.into_js_value());
 }
 
 /// The first run (or its error) is on screen.

@@ -13,6 +13,7 @@ mod notices;
 mod plots;
 mod scenario;
 mod sliders;
+mod sweep;
 
 use leptos::prelude::*;
 
@@ -29,9 +30,11 @@ pub fn App() -> impl IntoView {
         <div class="layout">
             <aside class="controls" aria-label="controls">
                 <scenario::ScenarioPanel/>
+                <sweep::SweepPanel/>
                 {Group::ALL.into_iter().map(|g| view! { <sliders::GroupPanel group=g/> }).collect_view()}
             </aside>
             <main class="plots">
+                <sweep::SweepResults/>
                 {PlotKind::ALL.into_iter().map(|kind| match kind {
                     PlotKind::Arm => view! { <arm::ArmCard/> <metrics::MetricsPanel/> }.into_any(),
                     _ => view! { <plots::PlotCard kind=kind/> }.into_any(),

@@ -145,6 +145,7 @@ pub fn draw(
         x: "x (m)",
         y: "y (m)",
         labels: (8, 8),
+        x_tick: &|v| tick(*v),
         y_tick: &|v| tick(*v),
     };
     grid(&mut chart, &text, scale)?;

@@ -99,18 +99,21 @@ pub struct GridText<'a> {
     pub y: &'a str,
     /// How many labels on each axis, at most.
     pub labels: (usize, usize),
+    /// The x tick label text of a drawing coordinate.
+    pub x_tick: &'a dyn Fn(&f64) -> String,
     /// The y tick label text of a drawing coordinate.
     pub y_tick: &'a dyn Fn(&f64) -> String,
 }
 
 /// The axis grid of every chart and of the arm: light lines at the labelled ticks only, tick
 /// text without float noise, the same fonts everywhere.
-pub fn grid<DB: DrawingBackend, Y>(
-    chart: &mut ChartContext<'_, DB, Cartesian2d<RangedCoordf64, Y>>,
+pub fn grid<DB: DrawingBackend, X, Y>(
+    chart: &mut ChartContext<'_, DB, Cartesian2d<X, Y>>,
     text: &GridText<'_>,
     scale: f64,
 ) -> Result<(), String>
 where
+    X: Ranged<ValueType = f64> + ValueFormatter<f64>,
     Y: Ranged<ValueType = f64> + ValueFormatter<f64>,
 {
     chart
@@ -123,7 +126,7 @@ where
         .bold_line_style(rgb(palette::GRID))
         .x_labels(text.labels.0)
         .y_labels(text.labels.1)
-        .x_label_formatter(&|v| tick(*v))
+        .x_label_formatter(text.x_tick)
         .y_label_formatter(text.y_tick)
         .draw()
         .map_err(err)
@@ -174,10 +177,12 @@ pub fn chart(
     root.present().map_err(err)
 }
 
-/// A linear axis with its ticks given (the symmetric log's decades).
-struct Ticked {
-    range: RangedCoordf64,
-    ticks: Vec<f64>,
+/// A linear axis with its ticks given (the symmetric log's decades, a heatmap's cells).
+pub struct Ticked {
+    /// The axis' range.
+    pub range: RangedCoordf64,
+    /// The labelled ticks, in the range's units.
+    pub ticks: Vec<f64>,
 }
 
 impl Ranged for Ticked {
@@ -220,6 +225,7 @@ where
         x: "t (s)",
         y: spec.y_label,
         labels: (6, 6),
+        x_tick: &|v| tick(*v),
         y_tick,
     };
     grid(&mut chart, &text, scale)?;

@@ -12,13 +12,19 @@
 //! | [`cells`] | the cells as they arrive, read back from their CSV rows (pure) |
 //! | [`map`] | the heatmap's geometry: index to cell, a click to a cell (pure) |
 //! | [`family`] | a Monte Carlo run reduced to the canvas' columns, and the envelope (pure) |
+//! | [`driver`] | the sweep's state in the page (Leptos context) and its driving: start, cells, cancel, load a cell |
+//!
+//! The pool of workers is [`crate::pool`], the panel [`crate::components`]' `sweep`, the
+//! drawing [`crate::plot::heatmap`] and [`crate::plot::family`].
 
 pub mod cells;
 pub mod dispatch;
+pub mod driver;
 pub mod family;
 pub mod job;
 pub mod map;
 pub mod settings;
 pub mod url;
 
+pub use driver::{use_sweeper, Sweeper};
 pub use settings::{Measure, Mode, Settings};
