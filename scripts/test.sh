@@ -3,7 +3,7 @@
 #
 # Stages (each timed): setup, fmt, clippy, native tests, doc, wasm tests in Node, wasm tests in
 # headless Chromium, README check, web build, end-to-end tests of the served page (with the
-# latency report). The run fails when any stage fails or a test suite runs no test. The last line
+# latency and sweep-time reports). The run fails when any stage fails or a test suite runs no test. The last line
 # is `N passed, M failed` over all suites (a failed stage without failed tests counts as one failure).
 #
 # Environment:
@@ -210,7 +210,7 @@ stage_e2e() {
     export IMPEDANCE_CLI="$TARGET_DIR/release/impedance-lab"
     export IMPEDANCE_E2E_OUT="$ROOT/tests/e2e/out"
     mkdir -p "$IMPEDANCE_E2E_OUT"
-    rm -f "$IMPEDANCE_E2E_OUT/latency.json"
+    rm -f "$IMPEDANCE_E2E_OUT/latency.json" "$IMPEDANCE_E2E_OUT/sweep.json"
 
     local tap="$WORK/e2e.tap" rc=0
     node --test --test-concurrency=1 \
@@ -232,6 +232,16 @@ stage_e2e() {
         ' "$IMPEDANCE_E2E_OUT/latency.json"
     else
         echo "-- latency: no figures recorded (tests/e2e/out/latency.json missing)"
+    fi
+    if [ -f "$IMPEDANCE_E2E_OUT/sweep.json" ]; then
+        node -e '
+            const s = require(process.argv[1]);
+            const ms = (x) => (x == null ? "n/a" : Number(x).toFixed(0) + " ms");
+            const load = (l) => (Array.isArray(l) ? l.map((x) => x.toFixed(2)).join(" ") : "n/a");
+            console.log(`-- sweep (report only): the page'"'"'s ${s.grid} map at dt = ${s.dt} on ${s.workers} Web Workers: ${ms(s.first_click_to_last_cell_ms)} from the click to the last cell, ${ms(s.first_click_to_drawn_ms)} to drawn (load ${load(s.load_before)})`);
+        ' "$IMPEDANCE_E2E_OUT/sweep.json"
+    else
+        echo "-- sweep: no figures recorded (tests/e2e/out/sweep.json missing)"
     fi
     if [ "$rc" -ne 0 ]; then
         return "$rc"

@@ -8,6 +8,7 @@ use leptos::prelude::*;
 
 use crate::controls::{format_number, parse_number, SLIDERS};
 use crate::export;
+use crate::plot::family::level_of;
 use crate::state::use_lab;
 use crate::sweep::cells::{describe, short, stats};
 use crate::sweep::driver::{FamilyView, Phase};
@@ -16,6 +17,7 @@ use crate::sweep::settings::{
     axis_for, slider, slider_name, Measure, Mode, Settings, MAX_COUNT, MAX_RUNS, MAX_SPREAD,
 };
 use crate::sweep::{use_sweeper, Sweeper};
+use impedance_core::palette::{self, Rgb};
 
 /// Which axis of the grid a fieldset edits.
 #[derive(Clone, Copy, PartialEq, Eq)]
@@ -309,15 +311,19 @@ fn status(sweeper: Sweeper) -> String {
             .message
             .as_ref()
             .map_or(String::new(), |m| format!(" ({m})"));
+        let what = match p.mode {
+            Mode::Grid => "cells",
+            Mode::MonteCarlo => "arms",
+        };
         match p.phase {
             Phase::Idle => String::new(),
             Phase::Running => format!(
-                "Computing: {} of {} cells{on}{failed}{note}",
+                "Computing: {} of {} {what}{on}{failed}{note}",
                 p.done, p.total
             ),
-            Phase::Done => format!("Done: {} cells{}{failed}.", p.total, secs(p.ms)),
+            Phase::Done => format!("Done: {} {what}{}{failed}.", p.total, secs(p.ms)),
             Phase::Cancelled => format!(
-                "Cancelled after {} of {} cells{}{failed}.",
+                "Cancelled after {} of {} {what}{}{failed}.",
                 p.done,
                 p.total,
                 secs(p.ms)
@@ -386,6 +392,49 @@ fn summary(sweeper: Sweeper) -> String {
             (m, None) => format!("{}: no arm has a value yet.", m.name()),
         }
     })
+}
+
+/// The legend of both Monte Carlo charts, in the charts' own colours.
+#[component]
+fn FamilyLegend() -> impl IntoView {
+    let sweeper = use_sweeper();
+    let counts = move || {
+        sweeper.version.track();
+        sweeper.with_current(|c| c.map_or((0, 0), |c| (c.bands[0].runs, c.traces.len())))
+    };
+    let levels = move || {
+        sweeper.version.track();
+        sweeper.with_current(|c| {
+            c.map(|c| {
+                Trace::ALL
+                    .into_iter()
+                    .filter_map(|s| {
+                        level_of(s, c.sweep.base()).map(|(_, color, name)| (s, color, name))
+                    })
+                    .collect::<Vec<_>>()
+            })
+            .unwrap_or_default()
+        })
+    };
+    let swatch = |kind: &'static str, color: Rgb| {
+        let prop = if kind == "band" {
+            "background"
+        } else {
+            "border-top-color"
+        };
+        view! { <span class=format!("swatch {kind}") style=format!("{prop}: {}", color.css())></span> }
+    };
+    view! {
+        <ul class="sweep-legend" aria-label="legend of the Monte Carlo charts">
+            <li>{swatch("band", Rgb(214, 229, 246))}{move || format!("every arm, min to max ({})", counts().0)}</li>
+            <li>{swatch("line", palette::GREY)}{move || format!("each arm (the first {})", counts().1)}</li>
+            <li>{swatch("mean", palette::MEASURED)}"their mean"</li>
+            <li>{swatch("dash", palette::BLACK)}"the nominal arm (the base setup)"</li>
+            {move || levels().into_iter().map(|(s, color, name)| view! {
+                <li>{swatch("dash", color)}{format!("{name} ({})", s.symbol())}</li>
+            }).collect_view()}
+        </ul>
+    }
 }
 
 /// One Monte Carlo chart with its choice of view.
@@ -480,6 +529,7 @@ pub fn SweepResults() -> impl IntoView {
                     </div>
                 </div>
                 <Show when=grid fallback=move || view! {
+                    <FamilyLegend/>
                     <div class="sweep-family">
                         {Trace::ALL.into_iter().enumerate().map(|(k, signal)| view! { <FamilyChart k=k signal=signal/> }).collect_view()}
                     </div>

@@ -128,7 +128,7 @@ pub fn draw_current(
         .titled(&title, caption_font(&root, &title, scale))
         .map_err(err)?;
     let (w, _) = area.dim_in_pixel();
-    let side = px(210.0, scale).min(w as i32 / 3);
+    let side = px(185.0, scale).min(w as i32 / 3);
     let (main, bar) = area.split_horizontally(w as i32 - side);
     let scale_of = ColorScale::of(c.cells.measures(measure));
     let frame = cells(&main, c, axes, shape, measure, scale_of, selected, scale)?;
@@ -293,9 +293,11 @@ fn key(
     colors: ColorScale,
     scale: f64,
 ) -> Result<(), String> {
-    let (_, h) = area.dim_in_pixel();
+    let (w, h) = area.dim_in_pixel();
     let legend_h = px(20.0, scale) * 4 + px(16.0, scale);
     let (top, bottom) = area.split_vertically((h as i32 - legend_h).max(h as i32 / 2));
+    // The bar itself is narrow: its labels and a strip of colour.
+    let (bar_area, _) = top.split_horizontally(px(100.0, scale).min(w as i32));
     let black = ShapeStyle::from(BLACK).stroke_width(width(3.0, scale));
     let focus = ShapeStyle::from(rgb(FOCUS)).stroke_width(width(3.0, scale));
     let red = ShapeStyle::from(rgb(palette::RED)).stroke_width(width(3.0, scale));
@@ -320,7 +322,7 @@ fn key(
         }
         Measure::Metric(_) => {
             colour_bar(
-                &top,
+                &bar_area,
                 measure,
                 colors,
                 c.cells.measures(measure).count() > 0,
@@ -408,19 +410,24 @@ fn colour_bar(
     Ok(())
 }
 
-/// About six round ticks over `[lo, hi]` (1, 2 or 5 times a power of ten apart).
+/// A round step (1, 2 or 5 times a power of ten) for about `n` ticks over `span`.
+pub fn nice_step(span: f64, n: u32) -> f64 {
+    let raw = span / f64::from(n.max(1));
+    let p = 10f64.powf(raw.log10().floor());
+    [1.0, 2.0, 5.0, 10.0]
+        .iter()
+        .map(|m| m * p)
+        .find(|s| *s >= raw)
+        .unwrap_or(10.0 * p)
+}
+
+/// About six round ticks over `[lo, hi]` ([`nice_step`] apart).
 fn linear_ticks(lo: f64, hi: f64) -> Vec<f64> {
     let span = hi - lo;
     if !(span > 0.0 && span.is_finite()) {
         return vec![lo];
     }
-    let raw = span / 6.0;
-    let p = 10f64.powf(raw.log10().floor());
-    let step = [1.0, 2.0, 5.0, 10.0]
-        .iter()
-        .map(|m| m * p)
-        .find(|s| *s >= raw)
-        .unwrap_or(10.0 * p);
+    let step = nice_step(span, 6);
     let first = (lo / step).ceil();
     (0..=12)
         .map(|k| (first + f64::from(k)) * step)

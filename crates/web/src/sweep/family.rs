@@ -48,6 +48,14 @@ impl Signal {
         }
     }
 
+    /// The symbol, for a legend (`X1`, `Fe1`).
+    pub fn symbol(self) -> &'static str {
+        match self {
+            Signal::X1 => "X1",
+            Signal::Fe1 => "Fe1",
+        }
+    }
+
     /// The y axis label.
     pub fn y_label(self) -> &'static str {
         match self {
