@@ -29,7 +29,7 @@
 //! | the desired trajectory, Table 4/5 | [`trajectory`] |
 //! | (18)-(28), (34), (39), (47); adaptive (48)-(57) | [`controller`] |
 //! | closed loop, RK4, the continuous and the sampled loop (Section 13) | [`sim`] |
-//! | the loop as a running object: chunks of steps, an external force, new gains mid-run | [`stepper`] |
+//! | the loop as a running object: chunks of steps, an external force, new gains mid-run; [`simulate`] | [`stepper`] |
 //! | SplitMix64 and Box-Muller draws (Sections 13 and 17) | [`noise`] |
 //! | a linear model of the sampled loop: why a rate or a delay breaks the gains (our own) | [`sampling`] |
 //! | recorded samples, columns, CSV; the terms of (47) (Section 15) | [`record`] |
@@ -66,5 +66,4 @@ pub use error::{ParamError, SimError};
 pub use metrics::Metrics;
 pub use params::{Params, ParamsBuilder, Scenario};
 pub use record::{Run, Sample, CSV_HEADER};
-pub use sim::{simulate, simulate_with_progress};
-pub use stepper::Stepper;
+pub use stepper::{simulate, simulate_with_progress, Stepper};

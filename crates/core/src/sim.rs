@@ -1,5 +1,5 @@
 //! The closed loop as one ODE, integrated by classic fixed-step RK4 (MODEL.md Section 8), and
-//! [`simulate`], which runs it from start to end.
+//! [`crate::simulate`], which runs it from start to end.
 //!
 //! State `[q1, q2, qd1, qd2, y1, y2, ydot1, ydot2, phi1, phi2]`. In the continuous-time loop
 //! (the paper's, the default) the controller and the contact force are evaluated at every RK4
@@ -7,23 +7,23 @@
 //! runs at the ticks only ([`ClosedLoop::control_at_tick`]) and its torque, `phi^_dot` and
 //! measured force are held in between ([`ClosedLoop::eval_held`]). Step `k` is at `t = k dt`; a
 //! sample is recorded every `record_every` steps, `t = 0` and the last step included. The
-//! stepping itself lives in [`crate::stepper`]; no allocation happens inside the step loop but the
+//! stepping itself lives in [`crate::stepper`] (with [`crate::simulate`], a stepper run from start to
+//! end); no allocation happens inside the step loop but the
 //! samples' own vector, which is reserved up front.
 
 use nalgebra::{Matrix2, Vector2};
 
 use crate::controller::{ControlInput, ControlOutput, Controller};
 use crate::dynamics::{Body, Friction};
-use crate::environment::{contact_force, push_force, External, ExternalForce, NoForce};
+use crate::environment::{contact_force, push_force, ExternalForce, NoForce};
 use crate::error::SimError;
 use crate::impedance::Filter;
 use crate::kinematics::{inverse2, is_singular, Links, Trig};
 use crate::params::Params;
-use crate::record::{Run, Sample, Terms};
+use crate::record::{Sample, Terms};
 use crate::regressor::{
     coriolis_times, gravity_from_params, inertia_from_params, param_vector, ParamVector,
 };
-use crate::stepper::Stepper;
 use crate::trajectory::desired_at_phase;
 
 /// Length of the ODE state.
@@ -502,39 +502,4 @@ pub(crate) fn sample(t: f64, s: &State, o: &Outputs) -> Sample {
         eta: o.eta,
         terms: o.terms,
     }
-}
-
-/// Runs the parameters' simulation (validating them first).
-pub fn simulate(params: &Params) -> Result<Run, SimError> {
-    simulate_with_progress(params, |_| true)
-}
-
-/// Steps between two calls of the progress callback.
-const PROGRESS_EVERY: u64 = 4096;
-
-/// Runs the simulation, calling `progress(fraction done)` every few thousand steps; the run stops
-/// with [`SimError::Cancelled`] when it returns `false`. The same loop as a
-/// [`Stepper`] advanced chunk by chunk without an external force.
-pub fn simulate_with_progress(
-    params: &Params,
-    mut progress: impl FnMut(f64) -> bool,
-) -> Result<Run, SimError> {
-    let mut stepper = Stepper::new(params)?;
-    let n = params.steps();
-    let mut samples = Vec::with_capacity(params.samples() as usize);
-    let mut done = 0;
-    while done < n {
-        let chunk = (n - done).min(PROGRESS_EVERY - done % PROGRESS_EVERY);
-        stepper.advance(chunk, External::None, |s| samples.push(s))?;
-        done += chunk;
-        if done % PROGRESS_EVERY == 0 && done < n && !progress(done as f64 / n as f64) {
-            return Err(SimError::Cancelled { t: stepper.time() });
-        }
-    }
-    samples.push(stepper.sample_now(External::None)?);
-    progress(1.0);
-    Ok(Run {
-        params: params.clone(),
-        samples,
-    })
 }

@@ -42,7 +42,7 @@ use crate::error::SimError;
 use crate::kinematics::Trig;
 use crate::noise::SplitMix64;
 use crate::params::Params;
-use crate::record::Sample;
+use crate::record::{Run, Sample};
 use crate::sim::{
     axpy, check, sample, trig_after, trig_of, ClosedLoop, Held, State, TimeTerms, STATE_LEN,
 };
@@ -389,4 +389,39 @@ impl Stepper {
         }
         Ok(())
     }
+}
+
+/// Runs the parameters' simulation (validating them first).
+pub fn simulate(params: &Params) -> Result<Run, SimError> {
+    simulate_with_progress(params, |_| true)
+}
+
+/// Steps between two calls of the progress callback.
+const PROGRESS_EVERY: u64 = 4096;
+
+/// Runs the simulation, calling `progress(fraction done)` every few thousand steps; the run stops
+/// with [`SimError::Cancelled`] when it returns `false`. The same loop as a
+/// stepper advanced chunk by chunk without an external force.
+pub fn simulate_with_progress(
+    params: &Params,
+    mut progress: impl FnMut(f64) -> bool,
+) -> Result<Run, SimError> {
+    let mut stepper = Stepper::new(params)?;
+    let n = params.steps();
+    let mut samples = Vec::with_capacity(params.samples() as usize);
+    let mut done = 0;
+    while done < n {
+        let chunk = (n - done).min(PROGRESS_EVERY - done % PROGRESS_EVERY);
+        stepper.advance(chunk, External::None, |s| samples.push(s))?;
+        done += chunk;
+        if done % PROGRESS_EVERY == 0 && done < n && !progress(done as f64 / n as f64) {
+            return Err(SimError::Cancelled { t: stepper.time() });
+        }
+    }
+    samples.push(stepper.sample_now(External::None)?);
+    progress(1.0);
+    Ok(Run {
+        params: params.clone(),
+        samples,
+    })
 }

@@ -21,14 +21,16 @@
 //! | `types.rs` | the structures and enums |
 //! | `presets.rs` | the paper's four simulations |
 //! | `specs.rs` | the one table of numeric fields (range, unit, meaning) and of choices |
-//! | `validate.rs` | ranges, caps, the sampled loop's cross-field checks |
+//! | `validate.rs` | ranges, caps, the sampled loop's cross-field checks; typed params from a JSON tree |
 //! | `builder.rs` | [`ParamsBuilder`]: preset + JSON file + `--set`, and [`Params::from_json`] |
 //! | `path.rs` | dotted paths: [`path::split_index`], [`path::get`], [`path::set`], [`path::leaves`] |
+//! | `tree.rs` | the parameters as a JSON tree addressed by a path's keys (shared plumbing) |
 
 mod builder;
 pub mod path;
 mod presets;
 mod specs;
+mod tree;
 mod types;
 mod validate;
 

@@ -1,7 +1,10 @@
 //! Validation: every number against its range in [`SPECS`], the run against the caps, and the
 //! checks that involve more than one field (the sampled loop of MODEL.md Section 13).
 
+use serde_json::Value;
+
 use super::specs::SPECS;
+use super::tree::{keys, slot_mut};
 use super::types::Params;
 use crate::error::ParamError;
 
@@ -114,4 +117,47 @@ impl Params {
             }
         }
     }
+}
+
+/// Typed, validated parameters from a complete JSON tree: whole-number fields checked first
+/// (so that `1.5` or `-1` ticks name the field, the value and the range), then the types
+/// (serde, with the dotted path of a mismatch), then [`Params::validate`].
+pub(crate) fn from_tree(mut tree: Value) -> Result<Params, ParamError> {
+    for spec in SPECS.iter().filter(|s| s.integer) {
+        let Some(keys) = keys(spec.path) else {
+            continue;
+        };
+        let Some(node) = slot_mut(&mut tree, &keys) else {
+            continue;
+        };
+        let Some(v) = node.as_f64() else { continue };
+        if node.is_u64() {
+            continue;
+        }
+        if !spec.range.contains(v) {
+            return Err(ParamError::OutOfRange {
+                field: spec.path.into(),
+                value: v,
+                range: spec.range,
+            });
+        }
+        if v != libm::trunc(v) {
+            return Err(ParamError::NotInteger {
+                field: spec.path.into(),
+                value: v,
+                range: spec.range,
+            });
+        }
+        // A whole number written as a float (`2.0`): take it as the integer it is.
+        *node = Value::from(v as u64);
+    }
+    let params: Params = serde_path_to_error::deserialize(tree).map_err(|e| {
+        let path = e.path().to_string();
+        ParamError::WrongType {
+            path,
+            message: e.into_inner().to_string(),
+        }
+    })?;
+    params.validate()?;
+    Ok(params)
 }
