@@ -78,7 +78,7 @@ fn index_label(axis: &Axis, v: f64) -> String {
 /// What the map says of a null value of `measure`.
 fn null_text(measure: Measure) -> &'static str {
     match measure {
-        Measure::Metric(Metric::SettleTimeS1 | Metric::SettleTimeS2) => "never within 1 mm",
+        Measure::Metric(Metric::SettleTimeS1 | Metric::SettleTimeS2) => "not settled",
         _ => "null",
     }
 }
@@ -204,8 +204,9 @@ fn cells(
         let cell = c.cells.get(index);
         let (fill, text, cross) = match (cell, measure) {
             (None, _) => (PENDING, String::new(), false),
+            // The colour says why (the key lists the kinds): no text.
             (Some(cell), Measure::Failed) => match &cell.failure {
-                Some((kind, _)) => (failure_color(*kind), kind.label().to_string(), false),
+                Some((kind, _)) => (failure_color(*kind), String::new(), false),
                 None => (RAN, String::new(), false),
             },
             (Some(cell), Measure::Metric(_)) if cell.failure.is_some() => {
@@ -219,12 +220,20 @@ fn cells(
         plot.draw(&Rectangle::new(rect, rgb(fill).filled()))
             .map_err(err)?;
         if cross {
+            // Square on screen, 60 % of the cell's shorter side.
             let st = ShapeStyle::from(rgb(palette::RED)).stroke_width(width(1.5, scale));
-            let d = 0.3;
-            plot.draw(&PathElement::new(vec![(x - d, y - d), (x + d, y + d)], st))
-                .map_err(err)?;
-            plot.draw(&PathElement::new(vec![(x - d, y + d), (x + d, y - d)], st))
-                .map_err(err)?;
+            let side = 0.3 * cell_w.min(cell_h);
+            let (dx, dy) = (side / cell_w, side / cell_h);
+            plot.draw(&PathElement::new(
+                vec![(x - dx, y - dy), (x + dx, y + dy)],
+                st,
+            ))
+            .map_err(err)?;
+            plot.draw(&PathElement::new(
+                vec![(x - dx, y + dy), (x + dx, y - dy)],
+                st,
+            ))
+            .map_err(err)?;
         }
         if text_in_cells && !text.is_empty() {
             let light = match (cell, measure) {
