@@ -7,8 +7,8 @@
 //! | module | its one job |
 //! |---|---|
 //! | [`state`] | the state, in one place (Leptos context): parameters, runs on screen, ghost, messages, playback, views |
-//! | [`scheduler`] | when to compute what: a pure state machine (newest input wins, preview then exact, stale answers dropped) |
-//! | [`runner`] | carries out the scheduler's commands: previews here, exact runs in the worker, answers into the state |
+//! | [`scheduler`] | when to compute what: a pure state machine (newest input wins; exact runs live while they fit the budget, else a preview then the exact run; stale answers dropped) |
+//! | [`runner`] | carries out the scheduler's commands: every run in the worker (the main thread only draws), answers into the state |
 //! | [`worker`] | the Web Worker client and its message protocol |
 //! | [`render`] | what to draw when (visible and dirty sets, one canvas per task) and the canvases' sizes |
 //! | [`plot`] | the plots as an enum and their drawing (charts, legend, axis grid, the arm) |

@@ -1,11 +1,12 @@
 //! The runner: carries out the [`Scheduler`]'s commands in the browser. Every edit of the
-//! parameters enters here ([`Runner::edit`]); it computes previews on the main thread, sends
-//! exact runs to the [`WorkerClient`] (or computes them here when there is none), puts each
-//! answer in the [`Lab`] and has the [`Render`]er draw it.
+//! parameters enters here ([`Runner::edit`]); it sends each run (exact, or its coarse preview)
+//! to the [`WorkerClient`] (or computes it here, in a task of its own, when there is none), puts
+//! each answer in the [`Lab`] and has the [`Render`]er draw it: the main thread only draws.
 //!
-//! One cycle, in order: [`Runner::edit`] → `run_preview` (a task of its own) →
-//! `on_exact_timer` → `send_exact` → `on_reply` → `show` → (when the redraw finishes)
-//! `count_run`.
+//! One cycle, in order: [`Runner::edit`] → `run_job` (a microtask) → `send` →
+//! `on_reply` (the next waiting request goes out first) → `show` → (when the redraw finishes)
+//! `count_run`; the timer (`on_timer`) asks for the exact run after a preview, or draws a live
+//! run on every canvas once the control rests.
 
 use std::time::Duration;
 
@@ -19,18 +20,26 @@ use wasm_bindgen::JsValue;
 
 use crate::flat;
 use crate::query;
-use crate::render::{Reason, Render, Scope};
-use crate::scheduler::{Command, Generation, Scheduler, Verdict};
+use crate::render::{self, Reason, Render};
+use crate::scheduler::{Command, Request, Scheduler, Scope, Verdict};
 use crate::state::{describe, preview_of, Lab, Timings};
 use crate::telemetry;
-use crate::worker::{Reply, Request, WorkerClient};
+use crate::worker::{self, WorkerClient};
+
+/// How long the page waits after the last request to write the URL, ms.
+const URL_DELAY_MS: u64 = 200;
 
 struct Inner {
     scheduler: Scheduler,
-    /// The exact-run timer.
+    /// The timer.
     timer: Option<TimeoutHandle>,
-    /// `None` when the browser could not start a worker: exact runs are computed here.
+    /// The URL's pending write (debounced).
+    url: Option<TimeoutHandle>,
+    /// `None` when the browser could not start a worker: runs are computed here.
     worker: Option<WorkerClient>,
+    /// The request being computed and the parameters it was sent with (its answer's run is
+    /// theirs: newer input may have changed the parameters in force since).
+    sent: Option<(Request, Params)>,
     /// Runs finished and drawn.
     runs: u64,
 }
@@ -65,7 +74,9 @@ impl Runner {
             inner: StoredValue::new_local(Inner {
                 scheduler: Scheduler::default(),
                 timer: None,
+                url: None,
                 worker: None,
+                sent: None,
                 runs: 0,
             }),
         }
@@ -76,14 +87,16 @@ impl Runner {
         provide_context(self);
     }
 
-    /// Starts the worker and the first run (a preview at once, the exact run right after).
+    /// Starts the worker and the first run (a preview, the exact run right after).
     pub fn begin(self) {
         let worker = WorkerClient::start(
             move |reply| self.on_reply(reply),
             move |e| self.on_worker_failed(&e),
         );
         if worker.is_none() {
-            web_sys::console::warn_1(&"no Web Worker: exact runs on the main thread".into());
+            web_sys::console::warn_1(
+                &"no Web Worker: previews and exact runs on the main thread".into(),
+            );
         }
         let (scheduler, cmds) = Scheduler::starting();
         self.inner.update_value(|i| {
@@ -93,9 +106,11 @@ impl Runner {
         self.execute(cmds);
     }
 
-    /// Nothing is queued, computing or left to draw.
+    /// Nothing is queued, computing or left to draw, and the URL is written.
     pub fn idle(self) -> bool {
-        let idle = self.inner.with_value(|i| i.scheduler.idle());
+        let idle = self
+            .inner
+            .with_value(|i| i.scheduler.idle() && i.url.is_none());
         idle && !self.render.busy()
     }
 
@@ -129,20 +144,43 @@ impl Runner {
     fn execute(self, cmds: Vec<Command>) {
         for cmd in cmds {
             match cmd {
-                Command::QueuePreview => set_timeout(move || self.run_preview(), Duration::ZERO),
-                Command::ArmExactTimer { delay_ms } => {
+                // A microtask: after the input events dispatched in this task (one job answers
+                // them all), before the browser renders the frame (a task would wait for it).
+                Command::QueueJob => leptos::task::spawn_local(async move { self.run_job() }),
+                Command::Send(req) => self.send(req),
+                Command::ArmTimer { delay_ms } => {
                     self.cancel_timer();
                     let handle = set_timeout_with_handle(
-                        move || self.on_exact_timer(),
+                        move || self.on_timer(),
                         Duration::from_millis(u64::from(delay_ms)),
                     )
                     .ok();
                     self.inner.update_value(|i| i.timer = handle);
                 }
-                Command::CancelExactTimer => self.cancel_timer(),
-                Command::SendExact { id } => self.send_exact(id),
-                Command::WriteUrl => self.lab.params.with_untracked(write_url),
+                Command::CancelTimer => self.cancel_timer(),
+                Command::DrawAll => self.render.redraw(Reason::Run, render::Scope::All, None),
+                Command::WriteUrl => self.write_url_later(),
             }
+        }
+    }
+
+    /// Writes the URL once the page has been quiet for [`URL_DELAY_MS`]: `history.replaceState`
+    /// takes 8 to 16 ms of the main thread in Chromium, too long to pay between an input and its
+    /// redraw, or once per keyboard step.
+    fn write_url_later(self) {
+        let handle = set_timeout_with_handle(
+            move || {
+                self.inner.update_value(|i| i.url = None);
+                self.lab.params.with_untracked(write_url);
+            },
+            Duration::from_millis(URL_DELAY_MS),
+        )
+        .ok();
+        if let Some(Some(old)) = self
+            .inner
+            .try_update_value(|i| std::mem::replace(&mut i.url, handle))
+        {
+            old.clear();
         }
     }
 
@@ -152,77 +190,79 @@ impl Runner {
         }
     }
 
-    /// The preview task: simulates the coarse run of the parameters in force and shows it.
-    fn run_preview(self) {
-        let Some(Some(job)) = self.inner.try_update_value(|i| i.scheduler.take_preview()) else {
-            return;
-        };
-        let params = self.lab.params.get_untracked();
-        let coarse = preview_of(&params);
-        let was_exact = coarse == params;
-        let start = now_ms();
-        let result = simulate(&coarse).map_err(|e| describe(&e));
-        let sim_ms = now_ms() - start;
-        self.show(result, was_exact, sim_ms, job.since);
-        telemetry::ready();
+    /// The job: asks for the run of the parameters in force (after the input events of the
+    /// same task, so one run answers them all; while a run computes, later ones wait for it).
+    fn run_job(self) {
+        let coarse_is_exact = self.lab.params.with_untracked(|p| preview_of(p) == *p);
         let cmds = self
             .inner
-            .try_update_value(|i| i.scheduler.preview_drawn(was_exact))
+            .try_update_value(|i| i.scheduler.take_job(coarse_is_exact))
             .unwrap_or_default();
         self.execute(cmds);
     }
 
-    fn on_exact_timer(self) {
+    fn on_timer(self) {
         let cmds = self
             .inner
             .try_update_value(|i| {
                 i.timer = None;
-                i.scheduler.exact_timer_fired()
+                i.scheduler.timer_fired()
             })
             .unwrap_or_default();
         self.execute(cmds);
     }
 
-    /// Sends the exact run of the parameters in force (generation `id`) to the worker, or
-    /// computes it here when there is no worker.
-    fn send_exact(self, id: Generation) {
-        let sent = self.inner.with_value(|i| {
-            i.worker.as_ref().map(|w| {
-                self.lab
-                    .params
-                    .with_untracked(|p| w.send(id, Request::Run(p)))
-            })
+    /// Sends a run of the parameters in force (the exact run or its preview) to the worker, or
+    /// computes it here when there is none.
+    fn send(self, req: Request) {
+        let params =
+            self.lab
+                .params
+                .with_untracked(|p| if req.exact { p.clone() } else { preview_of(p) });
+        let sent = self.inner.try_update_value(|i| {
+            let ok = i
+                .worker
+                .as_ref()
+                .map(|w| w.send(req.id, worker::Request::Run(&params)));
+            i.sent = Some((req, params));
+            ok
         });
         match sent {
-            Some(true) => {}
-            Some(false) => self.on_reply(Reply {
-                id,
-                kind: "run".into(),
-                ms: 0.0,
-                result: Err("the worker refused the request".into()),
-            }),
-            None => {
-                // No worker: run here (blocks for the length of one exact run).
-                let params = self.lab.params.get_untracked();
-                let start = now_ms();
-                let result = simulate(&params)
-                    .map(|r| flat::flatten(&r))
-                    .map_err(|e| describe(&e));
-                self.on_reply(Reply {
-                    id,
-                    kind: "run".into(),
-                    ms: now_ms() - start,
-                    result,
-                });
+            Some(Some(true)) => {}
+            Some(Some(false)) => {
+                self.answer(req.id, 0.0, Err("the worker refused the request".into()))
             }
+            Some(None) => self.compute_here(req.id),
+            None => {}
         }
     }
 
-    /// The worker failed (its script did not load): from now on exact runs are computed here,
-    /// the one it was computing first.
+    /// Computes the sent request here, in a task of its own (it blocks for the length of one
+    /// run, so not inside the handler that asked for it).
+    fn compute_here(self, id: u64) {
+        set_timeout(
+            move || {
+                let Some(Some(params)) = self.inner.try_with_value(|i| {
+                    i.sent
+                        .as_ref()
+                        .filter(|(r, _)| r.id == id)
+                        .map(|(_, p)| p.clone())
+                }) else {
+                    return;
+                };
+                let start = now_ms();
+                let result = simulate(&params).map_err(|e| describe(&e));
+                self.answer(id, now_ms() - start, result);
+            },
+            Duration::ZERO,
+        );
+    }
+
+    /// The worker failed (its script did not load): from now on runs are computed here, the one
+    /// it was computing first.
     fn on_worker_failed(self, error: &str) {
         web_sys::console::warn_1(
-            &format!("Web Worker: {error}; exact runs on the main thread").into(),
+            &format!("Web Worker: {error}; previews and exact runs on the main thread").into(),
         );
         let Some((worker, running)) = self
             .inner
@@ -232,55 +272,90 @@ impl Runner {
         };
         // Dropped in a task of its own: this very call runs in one of its callbacks.
         set_timeout(move || drop(worker), Duration::ZERO);
-        if let Some(id) = running {
-            self.send_exact(id);
+        if let Some(req) = running {
+            self.compute_here(req.id);
         }
     }
 
-    /// An answer of the worker: shown when it is for the newest parameters, else dropped.
-    fn on_reply(self, reply: Reply) {
-        let Some((verdict, cmds)) = self
-            .inner
-            .try_update_value(|i| i.scheduler.exact_answered(reply.id))
-        else {
+    /// An answer of the worker: the run of the parameters it was sent with.
+    fn on_reply(self, reply: worker::Reply) {
+        let params = self.inner.try_with_value(|i| {
+            i.sent
+                .as_ref()
+                .filter(|(r, _)| r.id == reply.id)
+                .map(|(_, p)| p.clone())
+        });
+        let Some(Some(params)) = params else {
+            return; // not the request in flight
+        };
+        let result = reply.result.map(|data| flat::unflatten(params, &data));
+        self.answer(reply.id, reply.ms, result);
+    }
+
+    /// The answer to request `id`: the next waiting request goes out first (the worker
+    /// computes it while this one is drawn), then this one is shown unless it is stale.
+    fn answer(self, id: u64, sim_ms: f64, result: Result<Run, String>) {
+        let Some((verdict, cmds, exact, live)) = self.inner.try_update_value(|i| {
+            let exact = i
+                .sent
+                .take_if(|(r, _)| r.id == id)
+                .is_some_and(|(r, _)| r.exact);
+            let (verdict, cmds) = i.scheduler.answered(id, result.is_ok(), sim_ms);
+            (verdict, cmds, exact, i.scheduler.live())
+        }) else {
             return;
         };
-        if verdict == Verdict::Show {
-            // The newest generation: its parameters are the ones in force.
-            let params = self.lab.params.get_untracked();
-            let result = reply.result.map(|data| flat::unflatten(params, &data));
-            self.show(result, true, reply.ms, None);
-        }
         self.execute(cmds);
+        if let Verdict::Show { scope, since } = verdict {
+            self.show(result, exact, sim_ms, scope, since, live);
+        }
     }
 
-    /// Shows a finished run (or its error, keeping the last good run) and has it drawn; the run
-    /// counts when its redraw finishes. `since`: the input time stamp a preview answers.
-    fn show(self, result: Result<Run, String>, exact: bool, sim_ms: f64, since: Option<f64>) {
+    /// Shows an answer (a run, or its error with the last good run kept) and has it drawn; the
+    /// run counts when its redraw finishes. `since`: the time stamp of the earliest input it
+    /// answers; its latency is taken when the canvases on screen are drawn.
+    fn show(
+        self,
+        result: Result<Run, String>,
+        exact: bool,
+        sim_ms: f64,
+        scope: Scope,
+        since: Option<f64>,
+        live: bool,
+    ) {
         let has_run = self.lab.shown.with_untracked(Option::is_some);
-        let scope = match (&result, exact) {
-            (Ok(_), true) => Some(Scope::All),
-            (Ok(_), false) => Some(Scope::OnScreen),
+        let all = scope == Scope::All;
+        let draw = match (&result, exact) {
+            (Ok(_), _) if all => Some(render::Scope::All),
+            (Ok(_), _) => Some(render::Scope::OnScreen),
             // No good run yet: the canvases say so.
-            (Err(_), true) if !has_run => Some(Scope::All),
-            (Err(_), false) if !has_run => Some(Scope::OnScreen),
+            (Err(_), _) if !has_run => Some(if all {
+                render::Scope::All
+            } else {
+                render::Scope::OnScreen
+            }),
             // The plots left stale by previews show the last good run.
-            (Err(_), true) => Some(Scope::Dirty),
+            (Err(_), true) => Some(render::Scope::Dirty),
             (Err(_), false) => None,
         };
         match result {
             Ok(run) => self.lab.show_run(run, exact),
             Err(text) => self.lab.show_error(&text, exact),
         }
-        let then = Box::new(move |draw_ms: f64| self.count_run(exact, sim_ms, draw_ms, since));
-        match scope {
+        let then = Box::new(move |draw_ms: f64| self.count_run(exact, sim_ms, draw_ms, live));
+        match draw {
             Some(scope) => self.render.redraw(Reason::Run, scope, Some(then)),
             None => then(0.0),
         }
+        // The canvases on screen are drawn (the others follow one per task).
+        if let Some(t0) = since {
+            telemetry::latency(exact, now_ms() - t0);
+        }
+        telemetry::ready();
     }
 
     /// A run's redraw finished: shows its timings and counts it in the test contract.
-    fn count_run(self, exact: bool, sim_ms: f64, draw_ms: f64, since: Option<f64>) {
+    fn count_run(self, exact: bool, sim_ms: f64, draw_ms: f64, live: bool) {
         let t = Timings { sim_ms, draw_ms };
         self.lab.timings.set(t);
         let runs = self
@@ -290,7 +365,6 @@ impl Runner {
                 i.runs
             })
             .unwrap_or(0);
-        let latency = since.map(|t0| now_ms() - t0);
-        telemetry::run(runs, t, exact, latency);
+        telemetry::run(runs, t, exact, live);
     }
 }

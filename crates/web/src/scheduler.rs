@@ -1,76 +1,113 @@
 //! When to compute what: the page's scheduler as a pure state machine (no browser call, tested
 //! natively).
 //!
-//! The policy: **newest input wins**. An edit bumps the parameters' *generation*. A *preview*
-//! (a coarse run, [`crate::state::PREVIEW_DT`]) is queued as a task of its own, so that every
-//! input event already waiting is applied first and one preview serves them all. Once it is drawn,
-//! the *exact* run (the scenario's step) is asked for after [`SETTLE_MS`] of quiet, or at once
-//! when the control was released. Exact runs go to the worker one at a time; while one is
-//! computing, only the newest request waits (an older waiting one is dropped), and an answer that
-//! is no longer for the newest generation is dropped as stale.
+//! The policy: **newest input wins**, and **the exact run whenever it is fast enough**. An edit
+//! bumps the parameters' *generation* and queues one *job* task, so that every input event
+//! already waiting is applied first and one run serves them all. The job asks for a run of the
+//! newest generation:
 //!
-//! The driver ([`crate::runner`]) feeds it events, in this order in a cycle:
-//! [`Scheduler::edit`] → ([`Command::QueuePreview`]) → [`Scheduler::take_preview`] (the task
-//! runs; the driver computes and draws the preview) → [`Scheduler::preview_drawn`] →
-//! ([`Command::ArmExactTimer`]) → [`Scheduler::exact_timer_fired`] → ([`Command::SendExact`]) →
-//! [`Scheduler::exact_answered`]; and it carries out the [`Command`]s each returns.
+//! - **live**: the exact run (the scenario's step) at once, when the last exact run took at most
+//!   [`LIVE_BUDGET_MS`] to simulate (measured per run: the page follows the slider with exact
+//!   runs while they fit in two frames, and falls back to previews when they stop fitting);
+//! - **preview** otherwise: a coarse run ([`crate::state::PREVIEW_DT`]), and the exact run after
+//!   [`SETTLE_MS`] of quiet, or at once when the control comes to rest.
+//!
+//! Runs are computed one at a time (by the Web Worker); while one computes, only the newest
+//! request waits (an older waiting one is replaced). An answer newer than the run on screen is
+//! shown even when newer input has come since (the plots follow a fast drag at the worker's
+//! pace); an older one, or an error that is no longer the newest generation's, is dropped as
+//! stale. Runs are drawn on the canvases on screen only until the control has been quiet for
+//! [`SETTLE_MS`]; then the exact run is drawn on every canvas ([`Command::DrawAll`] when it was
+//! already on screen). Letting a control go only hurries the exact run after a preview: the
+//! canvases off screen are nobody's wait (they are drawn when they scroll in), and a held arrow
+//! key lets go at every step.
+//!
+//! The driver ([`crate::runner`]) feeds it events and carries out the [`Command`]s each returns:
+//! [`Scheduler::edit`] → ([`Command::QueueJob`]) → [`Scheduler::take_job`] (the job runs) →
+//! ([`Command::Send`]) → [`Scheduler::answered`] → (show it; [`Command::ArmTimer`]) →
+//! [`Scheduler::timer_fired`] → ([`Command::Send`] of the exact run, or [`Command::DrawAll`]).
 
-/// Quiet time after the last input before the exact run is asked for, ms.
+use std::collections::VecDeque;
+
+/// Quiet time after the last input before the control counts as at rest (the exact run after a
+/// preview, the drawing of every canvas and the URL), ms.
 pub const SETTLE_MS: u32 = 150;
 
-/// A request id: the generation of the parameters it was made for.
+/// The exact run is computed live while the slider moves when the last exact run's simulation
+/// took at most this long, ms. Two frames (33 ms) from an input to its redraw leave this much for
+/// the simulation once the message to and from the worker and the drawing of the canvases on
+/// screen (4 to 6 ms) are paid.
+pub const LIVE_BUDGET_MS: f64 = 25.0;
+
+/// A parameter generation.
 pub type Generation = u64;
+
+/// A request for one run, computed by the worker (or the main thread without one).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Request {
+    /// The request's id (unique, increasing; echoed by the answer).
+    pub id: u64,
+    /// The generation of the parameters it is for (the newest when it was made).
+    pub generation: Generation,
+    /// The exact run (the scenario's step); `false`: its coarse preview.
+    pub exact: bool,
+}
 
 /// What the driver must do, in order.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Command {
-    /// Queue a task that calls [`Scheduler::take_preview`] (after the waiting input events).
-    QueuePreview,
-    /// (Re)start the exact-run timer; it calls [`Scheduler::exact_timer_fired`].
-    ArmExactTimer {
+    /// Queue a job that calls [`Scheduler::take_job`] (after the input events of this task).
+    QueueJob,
+    /// Compute this run of the parameters in force and answer [`Scheduler::answered`] with its
+    /// id. (Runs are sent only for the newest generation, so "the parameters in force" are
+    /// its parameters.)
+    Send(Request),
+    /// (Re)start the timer; it calls [`Scheduler::timer_fired`].
+    ArmTimer {
         /// Delay, ms.
         delay_ms: u32,
     },
-    /// Stop the exact-run timer.
-    CancelExactTimer,
-    /// Compute the exact run of the parameters in force (generation `id`) and answer
-    /// [`Scheduler::exact_answered`] with `id`.
-    SendExact {
-        /// The request id.
-        id: Generation,
-    },
+    /// Stop the timer.
+    CancelTimer,
+    /// Draw the run on screen on every canvas (it was drawn on those on screen only).
+    DrawAll,
     /// Write the parameters in force into the URL (costly: only when a control rests).
     WriteUrl,
 }
 
-/// The preview task's job: the newest generation and when the oldest input it answers arrived.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct PreviewJob {
-    /// The generation the preview is for.
-    pub generation: Generation,
-    /// The time stamp of the earliest input it answers (for the latency record), ms.
-    pub since: Option<f64>,
+/// How to draw a shown answer.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Scope {
+    /// On the canvases on screen (the others stay dirty): the control is moving.
+    OnScreen,
+    /// On every canvas: the exact run of the newest parameters after quiet.
+    All,
 }
 
-/// What to do with an exact run's answer.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+/// What to do with an answer.
+#[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Verdict {
-    /// It is for the newest parameters: show it (or its error).
-    Show,
-    /// Newer parameters came since: drop it.
+    /// Show it (the run, or its error).
+    Show {
+        /// Where to draw it.
+        scope: Scope,
+        /// The time stamp of the earliest input it answers (for the latency record), ms; `None`
+        /// when it answers none. An exact run answers every input up to its generation, those
+        /// a preview answered first included (their latency to the exact run); a preview, the
+        /// inputs no preview answered yet.
+        since: Option<f64>,
+    },
+    /// Drop it: the screen already shows something newer, or it is an outdated error.
     Stale,
 }
 
-/// Where the exact run of the newest generation is.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
-enum Exact {
-    /// Not asked for yet.
-    #[default]
-    Wanted,
-    /// Asked for (computing or waiting for the worker).
-    Asked,
-    /// Drawn (or its error shown).
-    Done,
+/// What the screen shows: the newest answer shown (a run or an error).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+struct Screen {
+    generation: Generation,
+    exact: bool,
+    /// Drawn on every canvas (or an error: nothing more to draw).
+    all: bool,
 }
 
 /// The scheduler's state. Every fact here is about scheduling; the parameters themselves and
@@ -79,23 +116,33 @@ enum Exact {
 pub struct Scheduler {
     /// The generation of the newest parameters.
     newest: Generation,
-    /// A preview task is queued; the earliest input time stamp it answers.
-    preview: Option<Option<f64>>,
-    /// The control was released since the last preview: ask for the exact run at once.
+    /// A job task is queued.
+    queued: bool,
+    /// The control was let go since the parameters last changed: the exact run after a preview
+    /// is asked for at once.
     released: bool,
-    /// The exact-run timer is armed.
+    /// No input for [`SETTLE_MS`] since the parameters last changed: the exact run is drawn on
+    /// every canvas.
+    rest: bool,
+    /// The timer is armed.
     timer: bool,
-    /// The exact run of `newest`.
-    exact: Exact,
-    /// The request the worker is computing.
-    running: Option<Generation>,
-    /// The request waiting for the worker (always the newest asked for).
-    waiting: Option<Generation>,
+    /// The request being computed.
+    running: Option<Request>,
+    /// The request waiting for it (always of the newest generation when it was made).
+    waiting: Option<Request>,
+    /// The inputs not yet answered on screen by an exact run: the generation each made, its
+    /// time stamp, and whether a preview answered it.
+    pending: VecDeque<(Generation, f64, bool)>,
+    /// What the screen shows; `None` before the first answer.
+    screen: Option<Screen>,
+    /// The last exact run's simulation time, ms.
+    exact_ms: Option<f64>,
+    /// The last request id given.
+    last_id: u64,
 }
 
 impl Scheduler {
-    /// A scheduler whose first run is due: the page's first preview is queued (and the exact
-    /// run follows at once, as after a release).
+    /// A scheduler whose first run is due (its job is queued, as after a release).
     pub fn starting() -> (Scheduler, Vec<Command>) {
         let mut s = Scheduler::default();
         let cmds = s.edit(true, true, None);
@@ -104,7 +151,7 @@ impl Scheduler {
 
     /// An edit: `changed` when the parameters in force now differ from before, `released` when
     /// the control came to rest (a slider let go, a select or a button). `at` is the input's
-    /// time stamp (ms), kept for the latency of the preview that answers it.
+    /// time stamp (ms), kept for the latency of the run that answers it.
     pub fn edit(&mut self, changed: bool, released: bool, at: Option<f64>) -> Vec<Command> {
         let mut out = Vec::new();
         if released {
@@ -113,101 +160,192 @@ impl Scheduler {
         if !changed && !released {
             return out;
         }
-        self.released |= released;
-        if self.timer {
-            self.timer = false;
-            out.push(Command::CancelExactTimer);
-        }
         if !changed {
-            // Let go without a change: make sure the exact run follows, at once (the queued
-            // preview asks for it, or the timer does now).
-            if self.preview.is_none() {
-                self.released = false;
-                self.timer = true;
-                out.push(Command::ArmExactTimer { delay_ms: 0 });
+            // Let go at the value in force.
+            self.released = true;
+            let exact_under_way = self.queued
+                || self.exact_asked()
+                || self
+                    .screen
+                    .is_some_and(|s| s.generation == self.newest && s.exact);
+            if !exact_under_way {
+                // A preview is on screen: its exact run at once.
+                self.cancel(&mut out);
+                self.arm(0, &mut out);
             }
+            // (Else the job's or the run's answer follows; every canvas after quiet.)
             return out;
         }
+        self.released = released;
+        self.rest = false;
+        self.cancel(&mut out);
         self.newest += 1;
-        self.exact = Exact::Wanted;
-        match &mut self.preview {
-            Some(since) => {
-                *since = min_time(*since, at);
-            }
-            None => {
-                self.preview = Some(at);
-                out.push(Command::QueuePreview);
-            }
+        if let Some(t) = at {
+            self.pending.push_back((self.newest, t, false));
+        }
+        if !self.queued {
+            self.queued = true;
+            out.push(Command::QueueJob);
         }
         out
     }
 
-    /// The queued preview task runs: the job to compute and draw now, or `None` when no preview
-    /// is queued (a spurious task).
-    pub fn take_preview(&mut self) -> Option<PreviewJob> {
-        let since = self.preview.take()?;
-        Some(PreviewJob {
+    /// Whether the exact run is computed at once while the control moves (see
+    /// [`LIVE_BUDGET_MS`]).
+    pub fn live(&self) -> bool {
+        self.exact_ms.is_some_and(|ms| ms <= LIVE_BUDGET_MS)
+    }
+
+    /// The queued job task runs: asks for the run of the newest parameters. `coarse_is_exact`
+    /// when their preview would be the exact run (their step is no finer than the preview's).
+    pub fn take_job(&mut self, coarse_is_exact: bool) -> Vec<Command> {
+        if !std::mem::take(&mut self.queued) {
+            return Vec::new(); // a spurious task
+        }
+        let exact = coarse_is_exact || self.live();
+        self.ask(exact)
+    }
+
+    /// Asks for a run of the newest generation: sent at once when nothing computes, else it
+    /// waits (replacing an older waiting request).
+    fn ask(&mut self, exact: bool) -> Vec<Command> {
+        self.last_id += 1;
+        let req = Request {
+            id: self.last_id,
             generation: self.newest,
-            since,
-        })
-    }
-
-    /// The preview of the newest generation is drawn (or its error shown). `was_exact` when the
-    /// preview already was the exact run (the scenario's step is no finer than the preview's).
-    pub fn preview_drawn(&mut self, was_exact: bool) -> Vec<Command> {
-        let released = std::mem::take(&mut self.released);
-        if was_exact {
-            self.exact = Exact::Done;
-            return vec![Command::WriteUrl];
-        }
-        self.timer = true;
-        vec![Command::ArmExactTimer {
-            delay_ms: if released { 0 } else { SETTLE_MS },
-        }]
-    }
-
-    /// The exact-run timer fired.
-    pub fn exact_timer_fired(&mut self) -> Vec<Command> {
-        self.timer = false;
-        if self.preview.is_some() {
-            // Input came since: its preview re-arms the timer.
-            return Vec::new();
-        }
-        let mut out = vec![Command::WriteUrl];
-        if self.exact != Exact::Wanted {
-            return out;
-        }
-        self.exact = Exact::Asked;
+            exact,
+        };
         if self.running.is_none() {
-            self.running = Some(self.newest);
-            out.push(Command::SendExact { id: self.newest });
+            self.running = Some(req);
+            vec![Command::Send(req)]
         } else {
-            // The worker is busy: this request waits, replacing an older waiting one.
-            self.waiting = Some(self.newest);
+            self.waiting = Some(req);
+            Vec::new()
         }
-        out
     }
 
-    /// The exact run `id` answered (a run or an error). Returns whether to show it and what to
-    /// do next (the waiting request, if it is still the newest, goes to the worker).
-    pub fn exact_answered(&mut self, id: Generation) -> (Verdict, Vec<Command>) {
+    /// The request `id` answered: `ok` with a run, else with an error; `sim_ms` is the
+    /// simulation's time. Returns whether (and where) to show it, and what to do next (the
+    /// waiting request goes to the worker first, so that it computes while this one is drawn).
+    pub fn answered(&mut self, id: u64, ok: bool, sim_ms: f64) -> (Verdict, Vec<Command>) {
+        let Some(req) = self.running.filter(|r| r.id == id) else {
+            return (Verdict::Stale, Vec::new()); // unknown, or answered twice
+        };
+        self.running = None;
         let mut out = Vec::new();
-        if self.running == Some(id) {
-            self.running = None;
-            if let Some(next) = self.waiting.take() {
-                if next == self.newest {
-                    self.running = Some(next);
-                    out.push(Command::SendExact { id: next });
+        if req.exact && ok {
+            self.exact_ms = Some(sim_ms);
+        }
+        if let Some(next) = self.waiting.take() {
+            // A waiting request made stale by newer input is not sent: the newer input's
+            // queued job asks again.
+            if next.generation == self.newest {
+                self.running = Some(next);
+                out.push(Command::Send(next));
+            }
+        }
+        let newest = req.generation == self.newest && !self.queued;
+        let newer = match self.screen {
+            None => true,
+            Some(s) => {
+                req.generation > s.generation
+                    || (req.generation == s.generation && req.exact && !s.exact)
+            }
+        };
+        // A run newer than the screen is shown; an error only when it is the newest word.
+        if !newer || (!ok && !newest) {
+            return (Verdict::Stale, out);
+        }
+        let all = !ok || (req.exact && newest && self.rest);
+        self.screen = Some(Screen {
+            generation: req.generation,
+            exact: req.exact,
+            all,
+        });
+        let since = self.answer_inputs(req);
+        if newest {
+            if !req.exact {
+                // Its exact run follows: after quiet, or at once when let go.
+                self.arm(if self.released { 0 } else { SETTLE_MS }, &mut out);
+            } else if all {
+                out.push(Command::WriteUrl);
+            } else {
+                // Drawn on screen while the control moves: every canvas once it rests.
+                self.arm(SETTLE_MS, &mut out);
+            }
+        }
+        let scope = if all { Scope::All } else { Scope::OnScreen };
+        (Verdict::Show { scope, since }, out)
+    }
+
+    /// The inputs a shown run answers: an exact run, every input up to its generation; a
+    /// preview, those no preview answered yet. Returns the earliest one's time stamp.
+    fn answer_inputs(&mut self, req: Request) -> Option<f64> {
+        let mut since = None;
+        if req.exact {
+            while let Some(&(g, t, _)) = self.pending.front() {
+                if g > req.generation {
+                    break;
+                }
+                since.get_or_insert(t);
+                self.pending.pop_front();
+            }
+        } else {
+            for (g, t, previewed) in &mut self.pending {
+                if *g > req.generation {
+                    break;
+                }
+                if !*previewed {
+                    since.get_or_insert(*t);
+                    *previewed = true;
                 }
             }
         }
-        let current = id == self.newest && self.preview.is_none() && self.exact == Exact::Asked;
-        if current {
-            self.exact = Exact::Done;
-            (Verdict::Show, out)
-        } else {
-            (Verdict::Stale, out)
+        since
+    }
+
+    /// The exact run of the newest generation is computing or waiting.
+    fn exact_asked(&self) -> bool {
+        [self.running, self.waiting]
+            .iter()
+            .flatten()
+            .any(|r| r.generation == self.newest && r.exact)
+    }
+
+    fn cancel(&mut self, out: &mut Vec<Command>) {
+        if std::mem::take(&mut self.timer) {
+            out.push(Command::CancelTimer);
         }
+    }
+
+    fn arm(&mut self, delay_ms: u32, out: &mut Vec<Command>) {
+        self.timer = true;
+        out.push(Command::ArmTimer { delay_ms });
+    }
+
+    /// The timer fired: the control is at rest (quiet, or let go after a preview). Asks for the
+    /// exact run of the newest parameters
+    /// or has it drawn on every canvas, as far as that is not done or under way.
+    pub fn timer_fired(&mut self) -> Vec<Command> {
+        self.timer = false;
+        if self.queued {
+            // Input came since: its job asks, and its answer re-arms the timer.
+            return Vec::new();
+        }
+        self.rest = true;
+        let mut out = vec![Command::WriteUrl];
+        let asked = self.exact_asked();
+        match self.screen {
+            Some(s) if s.generation == self.newest && s.exact => {
+                if !s.all {
+                    self.screen = Some(Screen { all: true, ..s });
+                    out.push(Command::DrawAll);
+                }
+            }
+            _ if asked => {} // its answer comes at rest: drawn on every canvas
+            _ => out.extend(self.ask(true)),
+        }
+        out
     }
 
     /// The newest generation.
@@ -216,25 +354,23 @@ impl Scheduler {
     }
 
     /// The request being computed, if any (to compute it elsewhere when the worker fails).
-    pub fn running(&self) -> Option<Generation> {
+    pub fn running(&self) -> Option<Request> {
         self.running
     }
 
-    /// Nothing is queued, armed or computing: the page shows the final run of its parameters.
+    /// Nothing is queued, armed or computing: the page shows the exact run of its parameters
+    /// (or its error) on every canvas.
     pub fn idle(&self) -> bool {
-        self.preview.is_none()
+        !self.queued
             && !self.timer
             && self.running.is_none()
             && self.waiting.is_none()
-            && self.exact == Exact::Done
-    }
-}
-
-fn min_time(a: Option<f64>, b: Option<f64>) -> Option<f64> {
-    match (a, b) {
-        (Some(a), Some(b)) => Some(a.min(b)),
-        (a, None) => a,
-        (None, b) => b,
+            && self.screen
+                == Some(Screen {
+                    generation: self.newest,
+                    exact: true,
+                    all: true,
+                })
     }
 }
 
@@ -243,188 +379,335 @@ mod tests {
     use super::*;
     use Command::*;
 
-    /// A scheduler after its first cycle: the first exact run drawn, idle.
-    fn settled() -> Scheduler {
+    fn req(id: u64, generation: Generation, exact: bool) -> Request {
+        Request {
+            id,
+            generation,
+            exact,
+        }
+    }
+
+    fn show(scope: Scope, since: Option<f64>) -> Verdict {
+        Verdict::Show { scope, since }
+    }
+
+    /// A scheduler after its first cycle (a preview, then the exact run, which took `exact_ms`),
+    /// idle; the next request id is 3.
+    fn settled(exact_ms: f64) -> Scheduler {
         let (mut s, cmds) = Scheduler::starting();
-        assert_eq!(cmds, vec![WriteUrl, QueuePreview]);
-        s.take_preview().unwrap();
-        assert_eq!(s.preview_drawn(false), vec![ArmExactTimer { delay_ms: 0 }]);
-        assert_eq!(s.exact_timer_fired(), vec![WriteUrl, SendExact { id: 1 }]);
-        assert_eq!(s.exact_answered(1), (Verdict::Show, vec![]));
+        assert_eq!(cmds, vec![WriteUrl, QueueJob]);
+        assert_eq!(
+            s.take_job(false),
+            vec![Send(req(1, 1, false))],
+            "no exact run measured yet: a preview"
+        );
+        assert_eq!(
+            s.answered(1, true, 2.0),
+            (show(Scope::OnScreen, None), vec![ArmTimer { delay_ms: 0 }])
+        );
+        assert_eq!(s.timer_fired(), vec![WriteUrl, Send(req(2, 1, true))]);
+        assert_eq!(
+            s.answered(2, true, exact_ms),
+            (show(Scope::All, None), vec![WriteUrl])
+        );
         assert!(s.idle());
         s
     }
 
     #[test]
-    fn a_drag_queues_one_preview_for_many_inputs_and_keeps_the_earliest_time() {
-        let mut s = settled();
-        assert_eq!(s.edit(true, false, Some(10.0)), vec![QueuePreview]);
-        assert_eq!(s.edit(true, false, Some(12.0)), vec![]);
-        assert_eq!(s.edit(true, false, Some(11.0)), vec![]);
+    fn a_fast_exact_run_is_computed_live_while_the_slider_moves() {
+        let mut s = settled(LIVE_BUDGET_MS);
+        assert!(s.live());
+        assert_eq!(s.edit(true, false, Some(10.0)), vec![QueueJob]);
+        assert_eq!(s.take_job(false), vec![Send(req(3, 2, true))]);
+        // Drawn on screen while moving; every canvas once quiet.
+        assert_eq!(
+            s.answered(3, true, 20.0),
+            (
+                show(Scope::OnScreen, Some(10.0)),
+                vec![ArmTimer {
+                    delay_ms: SETTLE_MS
+                }]
+            )
+        );
         assert!(!s.idle());
-        let job = s.take_preview().unwrap();
-        assert_eq!(
-            job,
-            PreviewJob {
-                generation: 4,
-                since: Some(10.0)
-            }
-        );
-        assert_eq!(s.take_preview(), None, "one task, one preview");
-    }
-
-    #[test]
-    fn the_exact_run_follows_after_quiet_or_at_once_on_release() {
-        let mut s = settled();
-        s.edit(true, false, Some(1.0));
-        s.take_preview();
-        assert_eq!(
-            s.preview_drawn(false),
-            vec![ArmExactTimer {
-                delay_ms: SETTLE_MS
-            }]
-        );
-        // Input again before the timer: the timer stops, a new preview is queued.
-        assert_eq!(
-            s.edit(true, false, Some(2.0)),
-            vec![CancelExactTimer, QueuePreview]
-        );
-        // Released with the last move: its preview asks for the exact run at once.
-        assert_eq!(s.edit(true, true, Some(3.0)), vec![WriteUrl]);
-        s.take_preview();
-        assert_eq!(s.preview_drawn(false), vec![ArmExactTimer { delay_ms: 0 }]);
-        assert_eq!(s.exact_timer_fired(), vec![WriteUrl, SendExact { id: 4 }]);
-        assert_eq!(s.exact_answered(4).0, Verdict::Show);
+        assert_eq!(s.timer_fired(), vec![WriteUrl, DrawAll]);
         assert!(s.idle());
     }
 
     #[test]
-    fn a_release_without_change_asks_for_the_exact_run_once() {
-        let mut s = settled();
+    fn a_slow_exact_run_falls_back_to_a_preview_and_the_exact_run_after_quiet() {
+        let mut s = settled(LIVE_BUDGET_MS + 0.1);
+        assert!(!s.live());
+        s.edit(true, false, Some(10.0));
+        assert_eq!(s.take_job(false), vec![Send(req(3, 2, false))]);
+        assert_eq!(
+            s.answered(3, true, 3.0),
+            (
+                show(Scope::OnScreen, Some(10.0)),
+                vec![ArmTimer {
+                    delay_ms: SETTLE_MS
+                }]
+            )
+        );
+        assert_eq!(s.timer_fired(), vec![WriteUrl, Send(req(4, 2, true))]);
+        // Quiet counts as rest: the exact run is drawn everywhere. Its latency is from the
+        // input the preview answered first.
+        assert_eq!(
+            s.answered(4, true, 20.0),
+            (show(Scope::All, Some(10.0)), vec![WriteUrl])
+        );
+        assert!(s.idle());
+        assert!(s.live(), "measured again, per run: now it fits");
+    }
+
+    #[test]
+    fn coarse_parameters_need_no_preview() {
+        let mut s = settled(100.0);
+        s.edit(true, true, Some(1.0));
+        assert_eq!(s.take_job(true), vec![Send(req(3, 2, true))]);
+        assert_eq!(
+            s.answered(3, true, 100.0),
+            (
+                show(Scope::OnScreen, Some(1.0)),
+                vec![ArmTimer {
+                    delay_ms: SETTLE_MS
+                }]
+            )
+        );
+        assert_eq!(s.timer_fired(), vec![WriteUrl, DrawAll]);
+        assert!(s.idle());
+    }
+
+    #[test]
+    fn a_drag_queues_one_job_for_many_inputs_and_keeps_the_earliest_time() {
+        let mut s = settled(10.0);
+        assert_eq!(s.edit(true, false, Some(10.0)), vec![QueueJob]);
+        assert_eq!(s.edit(true, false, Some(12.0)), vec![]);
+        assert_eq!(s.edit(true, false, Some(13.0)), vec![]);
+        assert_eq!(
+            s.take_job(false),
+            vec![Send(req(3, 4, true))],
+            "one job, the newest"
+        );
+        assert_eq!(s.take_job(false), vec![], "a spurious task does nothing");
+        assert_eq!(
+            s.answered(3, true, 10.0).0,
+            show(Scope::OnScreen, Some(10.0))
+        );
+    }
+
+    #[test]
+    fn while_one_run_computes_only_the_newest_waits_and_newer_answers_are_shown() {
+        let mut s = settled(10.0);
+        s.edit(true, false, Some(1.0)); // generation 2
+        assert_eq!(s.take_job(false), vec![Send(req(3, 2, true))]);
+        for (g, t) in [(3, 2.0), (4, 3.0)] {
+            s.edit(true, false, Some(t));
+            assert_eq!(s.take_job(false), vec![], "generation {g} waits");
+        }
+        assert_eq!(s.waiting, Some(req(5, 4, true)));
+        // 2 answers: newer than the screen, shown (the plots follow the drag); 4 goes at once.
+        assert_eq!(
+            s.answered(3, true, 10.0),
+            (
+                show(Scope::OnScreen, Some(1.0)),
+                vec![Send(req(5, 4, true))]
+            )
+        );
+        // 4 answers: it also answers generation 3's input.
+        assert_eq!(
+            s.answered(5, true, 10.0),
+            (
+                show(Scope::OnScreen, Some(2.0)),
+                vec![ArmTimer {
+                    delay_ms: SETTLE_MS
+                }]
+            )
+        );
+        s.edit(false, true, None);
+        assert_eq!(s.timer_fired(), vec![WriteUrl, DrawAll]);
+        assert!(s.idle());
+    }
+
+    #[test]
+    fn a_release_leaves_every_canvas_to_quiet() {
+        let mut s = settled(10.0);
+        s.edit(true, false, Some(1.0));
+        s.take_job(false);
+        s.answered(3, true, 10.0);
+        assert_eq!(
+            s.edit(false, true, Some(2.0)),
+            vec![WriteUrl],
+            "the timer stays armed"
+        );
+        assert_eq!(s.timer_fired(), vec![WriteUrl, DrawAll]);
+        assert!(s.idle());
+    }
+
+    #[test]
+    fn a_release_while_the_run_computes_waits_for_its_answer() {
+        let mut s = settled(10.0);
+        s.edit(true, false, Some(1.0));
+        s.take_job(false);
+        assert_eq!(s.edit(false, true, Some(2.0)), vec![WriteUrl]);
+        assert_eq!(
+            s.answered(3, true, 10.0),
+            (
+                show(Scope::OnScreen, Some(1.0)),
+                vec![ArmTimer {
+                    delay_ms: SETTLE_MS
+                }]
+            )
+        );
+        assert_eq!(s.timer_fired(), vec![WriteUrl, DrawAll]);
+        assert!(s.idle());
+    }
+
+    #[test]
+    fn arrow_key_steps_draw_on_screen_until_quiet() {
+        // Each step of a held arrow key is an input and a release.
+        let mut s = settled(10.0);
+        for (i, t) in [10.0, 60.0, 110.0].into_iter().enumerate() {
+            let id = 3 + i as u64;
+            assert_eq!(s.edit(true, false, Some(t)).last(), Some(&QueueJob));
+            assert_eq!(s.edit(false, true, Some(t)), vec![WriteUrl]);
+            assert_eq!(s.take_job(false), vec![Send(req(id, 2 + i as u64, true))]);
+            assert_eq!(s.answered(id, true, 10.0).0, show(Scope::OnScreen, Some(t)));
+        }
+        assert_eq!(s.timer_fired(), vec![WriteUrl, DrawAll]);
+        assert!(s.idle());
+    }
+
+    #[test]
+    fn a_release_without_change_at_rest_computes_nothing() {
+        let mut s = settled(10.0);
         assert_eq!(
             s.edit(false, false, Some(1.0)),
             vec![],
             "no change, no release: nothing"
         );
-        assert_eq!(
-            s.edit(false, true, None),
-            vec![WriteUrl, ArmExactTimer { delay_ms: 0 }]
-        );
-        // The exact run of these parameters is already drawn: nothing is computed again.
-        assert_eq!(s.exact_timer_fired(), vec![WriteUrl]);
+        assert_eq!(s.edit(false, true, None), vec![WriteUrl]);
         assert!(s.idle());
     }
 
     #[test]
-    fn a_release_at_the_same_value_while_a_preview_is_queued_hurries_its_exact_run() {
-        let mut s = settled();
+    fn a_release_after_a_preview_asks_for_the_exact_run_at_once() {
+        let mut s = settled(100.0);
+        s.edit(true, false, Some(1.0));
+        s.take_job(false);
+        s.answered(3, true, 2.0);
+        assert_eq!(
+            s.edit(false, true, Some(2.0)),
+            vec![WriteUrl, CancelTimer, ArmTimer { delay_ms: 0 }]
+        );
+        assert_eq!(s.timer_fired(), vec![WriteUrl, Send(req(4, 2, true))]);
+        assert_eq!(s.answered(4, true, 100.0).0, show(Scope::All, Some(1.0)));
+    }
+
+    #[test]
+    fn a_release_while_a_job_is_queued_hurries_its_exact_run() {
+        let mut s = settled(100.0);
         s.edit(true, false, Some(1.0));
         assert_eq!(s.edit(false, true, Some(2.0)), vec![WriteUrl]);
-        s.take_preview();
-        assert_eq!(s.preview_drawn(false), vec![ArmExactTimer { delay_ms: 0 }]);
+        assert_eq!(s.take_job(false), vec![Send(req(3, 2, false))]);
+        assert_eq!(
+            s.answered(3, true, 2.0),
+            (
+                show(Scope::OnScreen, Some(1.0)),
+                vec![ArmTimer { delay_ms: 0 }]
+            )
+        );
     }
 
     #[test]
-    fn a_preview_that_is_already_exact_needs_no_worker() {
-        let mut s = settled();
-        s.edit(true, true, Some(1.0));
-        s.take_preview();
-        assert_eq!(s.preview_drawn(true), vec![WriteUrl]);
-        assert!(s.idle());
-    }
-
-    #[test]
-    fn the_timer_does_nothing_while_a_preview_is_queued() {
-        let mut s = settled();
+    fn the_timer_does_nothing_while_a_job_is_queued() {
+        let mut s = settled(100.0);
         s.edit(true, false, Some(1.0));
-        s.take_preview();
-        s.preview_drawn(false);
-        // A timer task already running when input arrives: the preview re-arms it later.
-        s.preview = Some(Some(2.0));
-        s.newest += 1;
-        assert_eq!(s.exact_timer_fired(), vec![]);
-    }
-
-    #[test]
-    fn a_stale_answer_is_dropped_and_only_the_newest_request_waits() {
-        let mut s = settled();
-        // Generation 2 goes to the worker.
-        s.edit(true, true, Some(1.0));
-        s.take_preview();
-        s.preview_drawn(false);
-        assert_eq!(s.exact_timer_fired(), vec![WriteUrl, SendExact { id: 2 }]);
-        // Generations 3 and 4 ask while 2 is computing: only 4 waits.
-        for g in [3, 4] {
-            s.edit(true, true, Some(g as f64));
-            s.take_preview();
-            s.preview_drawn(false);
-            assert_eq!(
-                s.exact_timer_fired(),
-                vec![WriteUrl],
-                "generation {g} waits"
-            );
-        }
-        assert_eq!(s.waiting, Some(4));
-        // 2 answers: stale; 4 goes to the worker at once.
-        assert_eq!(
-            s.exact_answered(2),
-            (Verdict::Stale, vec![SendExact { id: 4 }])
-        );
-        assert_eq!(s.exact_answered(4), (Verdict::Show, vec![]));
-        assert!(s.idle());
-    }
-
-    #[test]
-    fn a_waiting_request_made_stale_by_newer_input_is_not_sent() {
-        let mut s = settled();
-        s.edit(true, true, None);
-        s.take_preview();
-        s.preview_drawn(false);
-        s.exact_timer_fired(); // 2 computing
-        s.edit(true, true, None);
-        s.take_preview();
-        s.preview_drawn(false);
-        s.exact_timer_fired(); // 3 waiting
-        s.edit(true, false, None); // 4: a preview is queued, no request yet
-        assert_eq!(
-            s.exact_answered(2),
-            (Verdict::Stale, vec![]),
-            "3 is stale: not sent"
-        );
-        assert_eq!(s.running, None);
-        s.take_preview();
-        s.preview_drawn(false);
-        assert_eq!(s.exact_timer_fired(), vec![WriteUrl, SendExact { id: 4 }]);
-    }
-
-    #[test]
-    fn an_answer_while_a_preview_is_queued_is_stale() {
-        let mut s = settled();
-        s.edit(true, true, None);
-        s.take_preview();
-        s.preview_drawn(false);
-        s.exact_timer_fired(); // 2 computing
-        s.edit(true, false, Some(5.0)); // 3 queued
-        assert_eq!(s.exact_answered(2).0, Verdict::Stale);
+        s.take_job(false);
+        s.answered(3, true, 2.0);
+        // A timer task already running when input arrives: the input's answer re-arms it.
+        s.edit(true, false, Some(2.0));
+        assert_eq!(s.timer_fired(), vec![]);
         assert!(!s.idle());
     }
 
     #[test]
-    fn unknown_and_repeated_answers_are_dropped() {
-        let mut s = settled();
-        assert_eq!(s.exact_answered(99), (Verdict::Stale, vec![]));
+    fn an_older_answer_than_the_screen_is_dropped() {
+        let mut s = settled(100.0);
+        // Preview mode: generation 2's exact run computes after quiet ...
+        s.edit(true, false, Some(1.0));
+        s.take_job(false);
+        s.answered(3, true, 2.0);
+        assert_eq!(s.timer_fired(), vec![WriteUrl, Send(req(4, 2, true))]);
+        // ... input comes: generation 3's preview waits for it.
+        s.edit(true, false, Some(5.0));
+        assert_eq!(s.take_job(false), vec![]);
+        // The exact run of 2 upgrades the screen's preview of 2 (it answers 2's input); then
+        // 3's preview is shown.
         assert_eq!(
-            s.exact_answered(1),
-            (Verdict::Stale, vec![]),
-            "answered twice"
+            s.answered(4, true, 100.0),
+            (
+                show(Scope::OnScreen, Some(1.0)),
+                vec![Send(req(5, 3, false))]
+            )
         );
-        assert!(s.idle());
+        assert_eq!(s.answered(5, true, 2.0).0, show(Scope::OnScreen, Some(5.0)));
+        // A repeated or unknown answer is dropped.
+        assert_eq!(s.answered(5, true, 2.0), (Verdict::Stale, vec![]));
+        assert_eq!(s.answered(99, true, 2.0), (Verdict::Stale, vec![]));
     }
 
     #[test]
-    fn a_spurious_preview_task_does_nothing() {
-        let mut s = settled();
-        assert_eq!(s.take_preview(), None);
+    fn a_preview_after_the_exact_run_of_its_generation_is_dropped() {
+        let mut s = settled(10.0);
+        s.screen = Some(Screen {
+            generation: 1,
+            exact: true,
+            all: true,
+        });
+        s.running = Some(req(7, 1, false));
+        assert_eq!(s.answered(7, true, 1.0), (Verdict::Stale, vec![]));
+    }
+
+    #[test]
+    fn an_error_is_shown_only_for_the_newest_generation() {
+        let mut s = settled(10.0);
+        s.edit(true, false, Some(1.0)); // 2
+        s.take_job(false);
+        s.edit(true, false, Some(2.0)); // 3 waits
+        s.take_job(false);
+        // 2 failed (a divergence at a value the drag passed): dropped, 3 goes on.
+        assert_eq!(
+            s.answered(3, false, 1.0),
+            (Verdict::Stale, vec![Send(req(4, 3, true))])
+        );
+        // 3 failed too: it is the newest word, shown (on screen: nothing more to draw).
+        assert_eq!(
+            s.answered(4, false, 1.0),
+            (show(Scope::All, Some(1.0)), vec![WriteUrl])
+        );
         assert!(s.idle());
+        assert!(
+            s.live(),
+            "a failed run says nothing of the exact run's time"
+        );
+    }
+
+    #[test]
+    fn a_waiting_request_made_stale_by_newer_input_is_not_sent() {
+        let mut s = settled(10.0);
+        s.edit(true, false, None); // 2 computing
+        s.take_job(false);
+        s.edit(true, false, None); // 3 waiting
+        s.take_job(false);
+        s.edit(true, false, None); // 4: its job is queued, no request yet
+                                   // 2 is newer than the screen: shown; 3 is stale: not sent.
+        assert_eq!(
+            s.answered(3, true, 10.0),
+            (show(Scope::OnScreen, None), vec![])
+        );
+        assert_eq!(s.running, None);
+        assert_eq!(s.take_job(false), vec![Send(req(5, 4, true))]);
     }
 }

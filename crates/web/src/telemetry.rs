@@ -14,9 +14,11 @@
 //! | `lastRedraw` | object | the last finished redraw: `{ reason, canvases: [name], ms }` |
 //! | `lastSimMs`, `lastDrawMs` | number | the last finished run's simulation and drawing time, ms |
 //! | `plotMs` | object | each canvas's last drawing time, ms, by plot name (updated with every redraw) |
-//! | `latencies` | number[] | per preview: ms from the input event to the preview drawn on screen |
+//! | `latencies` | number[] | per preview that answers input no preview answered yet: ms from the earliest such input event to its canvases on screen drawn |
+//! | `exactLatencies` | number[] | per exact run that answers input: ms from the earliest input event it answers (whether a preview answered it first or not) to its canvases on screen drawn |
+//! | `live` | bool | the last finished run was computed while the exact runs are live: the last exact run's simulation took at most [`crate::scheduler::LIVE_BUDGET_MS`], so a moving slider gets exact runs, not previews |
 //! | `refineMs` | number[] | per exact run: its simulation plus drawing time, ms |
-//! | `idle()` | function → bool | nothing queued, armed, computing or left to draw: the page shows the final run of its parameters |
+//! | `idle()` | function → bool | nothing queued, armed, computing or left to draw, and the URL written: the page shows the final run of its parameters on every canvas |
 //! | `shownParam(path)` | function → string or null | the value (JSON text) at a dotted path of the parameters of the run on screen; `null` before a run or for an unknown path |
 //!
 //! A redraw counts once when its last canvas is drawn: an exact run draws the on-screen canvases
@@ -107,6 +109,8 @@ pub fn install(lab: Lab, idle: impl Fn() -> bool + 'static) {
     }
     set(&o, "redrawsBy", &by);
     set(&o, "latencies", &js_sys::Array::new());
+    set(&o, "exactLatencies", &js_sys::Array::new());
+    set(&o, "live", &false.into());
     set(&o, "refineMs", &js_sys::Array::new());
     let idle = Closure::<dyn Fn() -> bool>::new(idle);
     set(&o, "idle", &idle.into_js_value());
@@ -159,17 +163,24 @@ pub fn redraw(reason: Reason, ms: f64, canvases: &[PlotKind], plot_ms: &[(PlotKi
     body_data("redraws", &n.to_string());
 }
 
-/// A run finished and is drawn: the `runs`-th, `exact` or a preview; `latency` from the input
-/// to the drawn preview (`None` for an exact run).
-pub fn run(runs: u64, t: Timings, exact: bool, latency: Option<f64>) {
+/// A run finished and is drawn: the `runs`-th, `exact` or a preview, computed while exact runs
+/// are `live`.
+pub fn run(runs: u64, t: Timings, exact: bool, live: bool) {
     let Some(o) = lab_object() else { return };
     set(&o, "lastSimMs", &t.sim_ms.into());
     set(&o, "lastDrawMs", &t.draw_ms.into());
     set(&o, "exact", &exact.into());
+    set(&o, "live", &live.into());
     set(&o, "runs", &(runs as f64).into());
-    match latency {
-        Some(l) => push(&o, "latencies", l),
-        None => push(&o, "refineMs", t.sim_ms + t.draw_ms),
+    if exact {
+        push(&o, "refineMs", t.sim_ms + t.draw_ms);
     }
     body_data("runs", &runs.to_string());
+}
+
+/// A run (`exact`, or a preview) that answers input is drawn on the canvases on screen, `ms`
+/// after the earliest input it answers.
+pub fn latency(exact: bool, ms: f64) {
+    let Some(o) = lab_object() else { return };
+    push(&o, if exact { "exactLatencies" } else { "latencies" }, ms);
 }

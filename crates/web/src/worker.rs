@@ -12,9 +12,12 @@
 //! | worker → page | `run` | `data`: a `Float64Array`, [`impedance_core::record::Column::ALL`] numbers per sample, *transferred* (not copied); `ms`: the simulation's time |
 //! | worker → page | any | `error`: the error's text, in place of the result; `ms` |
 //!
-//! An unknown kind is answered with an `error`. The worker answers in the order it was asked.
-//! Which requests to send and which answers to keep is the scheduler's business
-//! ([`crate::scheduler`]), not this client's.
+//! An unknown kind is answered with an `error`. A worker computes one request at a time and
+//! answers in the order it was asked; ids are the caller's (the page numbers its requests
+//! itself: a preview is a `run` of the coarse parameters, the exact run a `run` of the
+//! scenario's). Which requests to send and which answers to keep is the scheduler's business
+//! ([`crate::scheduler`]), not this client's. A pool of workers is several clients, each with
+//! its own module instance and its own requests: the protocol keeps no state between messages.
 
 use impedance_core::Params;
 use wasm_bindgen::closure::Closure;

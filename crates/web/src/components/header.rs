@@ -23,7 +23,8 @@ pub fn Header() -> impl IntoView {
                 <h1>"Impedance Lab"</h1>
                 <p class="lede">
                     "A two-link arm under the robust (47) and adaptive robust (57) impedance controllers. "
-                    "Move a slider: a quick preview (1 ms step) while you drag, the exact run when you let go."
+                    "Move a slider: the plots follow it with the exact run when one is computed within two frames, "
+                    "else with a quick preview (1 ms step) and the exact run when you let go."
                 </p>
             </div>
             <div class="status" aria-live="polite">
