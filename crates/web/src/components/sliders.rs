@@ -100,12 +100,15 @@ fn SliderRow(s: &'static Slider) -> impl IntoView {
     let id = s.id();
     let number_id = format!("{id}-n");
     let is_torque = s.path == TORQUE_LIMIT;
-    let shown = move || {
+    // A memo: an edit of another parameter leaves this row alone (no DOM write per slider
+    // per input event while a slider moves).
+    let value = Memo::new(move |_| {
         lab.params.with(|p| {
             s.value(p)
                 .or_else(|| is_torque.then(|| lab.torque_memory.get()))
         })
-    };
+    });
+    let shown = move || value.get();
     let number_ref = NodeRef::<leptos::html::Input>::new();
     // Keeps the box in step with the parameters, unless it already says the same number (so
     // typing "1." is not rewritten to "1").
@@ -123,7 +126,8 @@ fn SliderRow(s: &'static Slider) -> impl IntoView {
         }
         runner.set_path(s.path, s.json_value(v), at, released);
     };
-    let off = move || is_torque && lab.params.with(|p| p.controller.torque_limit.is_none());
+    let off =
+        Memo::new(move |_| is_torque && lab.params.with(|p| p.controller.torque_limit.is_none()));
     view! {
         <div class="slider" class:off=off>
             <label for=id.clone()>{label.clone()}</label>
