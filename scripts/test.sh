@@ -228,7 +228,8 @@ stage_e2e() {
         node -e '
             const l = require(process.argv[1]);
             const f = (x) => (x == null ? "n/a" : Number(x).toFixed(1) + " ms");
-            console.log(`-- latency (report only): slider-to-redraw p50 ${f(l.p50)}, p95 ${f(l.p95)}, max ${f(l.max)} over ${l.count} redraws; exact run: sim ${l.sim_ms ?? "n/a"} ms, draw ${l.draw_ms ?? "n/a"} ms`);
+            const r = (name, x) => `${name} p50 ${f(x.p50)}, p95 ${f(x.p95)}, max ${f(x.max)} over ${x.count}`;
+            console.log(`-- latency (report only): slider to redraw, ${r("exact run", l.exact)}; ${r("preview", l.preview)}; main-thread tasks over 50 ms: ${l.longTasks.count}; last exact run: sim ${l.sim_ms ?? "n/a"} ms, draw ${l.draw_ms ?? "n/a"} ms; load ${l.load.map((x) => x.toFixed(2)).join(" ")}`);
         ' "$IMPEDANCE_E2E_OUT/latency.json"
     else
         echo "-- latency: no figures recorded (tests/e2e/out/latency.json missing)"

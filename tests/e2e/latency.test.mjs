@@ -1,11 +1,14 @@
 // Slider-to-redraw latency: keyboard steps and mouse drags on a slider, the page's own latency
-// records (window.__impedanceLab.latencies), p50 and p95 into tests/e2e/out/latency.json. The
-// figures are reported, never asserted (speed belongs to benchmarks); what is asserted can fail:
-// every preview was drawn and recorded, the page comes to rest, and the final redraw is the exact
-// run of the slider's final value on every canvas.
+// records (window.__impedanceLab.exactLatencies for exact runs, .latencies for previews: from the
+// earliest input a run answers to its canvases on screen drawn), their p50 and p95 apart, and the
+// main thread's long tasks (over 50 ms) while the slider moves, into tests/e2e/out/latency.json.
+// The figures are reported, never asserted (speed belongs to benchmarks); what is asserted can
+// fail: every answered input was recorded, the page comes to rest, and the final redraw is the
+// exact run of the slider's final value on every canvas.
 import { test, before, after } from 'node:test';
 import assert from 'node:assert/strict';
 import { writeFileSync } from 'node:fs';
+import { loadavg } from 'node:os';
 import path from 'node:path';
 import {
   launch, openPage, sliderSel, sliderValue, sameNumber, waitIdle, plotSpecs, percentile, text, OUT_DIR, T_RUN,
@@ -39,12 +42,32 @@ async function assertFinal(page, canvases, when) {
   assert.equal(await text(page, '#error'), '', `${when}: no error`);
 }
 
+/** p50, p95 and max of a list of ms. */
+function figures(list) {
+  const sorted = [...list].sort((a, b) => a - b);
+  return {
+    count: sorted.length,
+    p50: percentile(sorted, 50),
+    p95: percentile(sorted, 95),
+    max: sorted.length ? sorted[sorted.length - 1] : null,
+    latencies: list,
+  };
+}
+
 test('slider-to-redraw latency (figures reported; correctness asserted)', { timeout: 5 * T_RUN }, async () => {
   const { page, context } = await openPage(browser);
   try {
     const canvases = (await plotSpecs(page)).map((p) => p.name);
+    // Tasks over 50 ms on the main thread from now on (the page must never block that long).
+    await page.evaluate(() => {
+      window.__longTasks = [];
+      new PerformanceObserver((l) => {
+        for (const e of l.getEntries()) window.__longTasks.push(e.duration);
+      }).observe({ type: 'longtask' });
+    });
     const counts = () => page.evaluate(() => ({
-      latencies: window.__impedanceLab.latencies.length,
+      exact: window.__impedanceLab.exactLatencies.length,
+      preview: window.__impedanceLab.latencies.length,
       runs: window.__impedanceLab.runs,
     }));
     const start = await counts();
@@ -82,30 +105,37 @@ test('slider-to-redraw latency (figures reported; correctness asserted)', { time
     }
     const end = await counts();
 
-    const all = await page.evaluate(() => window.__impedanceLab.latencies.slice());
-    const lat = all.slice(start.latencies).map(Number);
-    assert.ok(lat.length > 0, 'the page recorded slider-to-redraw latencies');
-    assert.ok(lat.every((l) => Number.isFinite(l) && l > 0), `every latency is a positive time: ${lat}`);
-    // Each recorded preview is a finished run; each input burst also ended with an exact run.
-    assert.ok(end.runs - start.runs >= lat.length + 3, `runs ${end.runs - start.runs} for ${lat.length} previews and 3 exact runs`);
-    const sorted = [...lat].sort((a, b) => a - b);
+    const lab = await page.evaluate(() => ({
+      exact: window.__impedanceLab.exactLatencies.slice(),
+      preview: window.__impedanceLab.latencies.slice(),
+      long: window.__longTasks.slice(),
+    }));
+    const exact = lab.exact.slice(start.exact).map(Number);
+    const preview = lab.preview.slice(start.preview).map(Number);
+    const all = [...exact, ...preview];
+    assert.ok(all.length > 0, 'the page recorded slider-to-redraw latencies');
+    assert.ok(all.every((l) => Number.isFinite(l) && l > 0), `every latency is a positive time: ${all}`);
+    // Each of the 3 input bursts ended with an exact run that answered its last input.
+    assert.ok(exact.length >= 3, `at least one exact run answered each burst: ${exact.length}`);
+    assert.ok(end.runs > start.runs, 'runs were drawn');
     const report = {
       slider: SLIDER,
-      count: lat.length,
-      keyboard: afterKeys.latencies - start.latencies,
-      mouse: end.latencies - afterKeys.latencies,
-      p50: percentile(sorted, 50),
-      p95: percentile(sorted, 95),
-      max: sorted.length ? sorted[sorted.length - 1] : null,
+      exact: figures(exact),
+      preview: figures(preview),
+      keyboard: { exact: afterKeys.exact - start.exact, preview: afterKeys.preview - start.preview },
+      mouse: { exact: end.exact - afterKeys.exact, preview: end.preview - afterKeys.preview },
+      longTasks: { count: lab.long.length, max: lab.long.length ? Math.max(...lab.long) : null, durations: lab.long },
       sim_ms: await text(page, '#sim-ms'),
       draw_ms: await text(page, '#draw-ms'),
-      latencies: lat,
+      load: loadavg(),
     };
     writeFileSync(path.join(OUT_DIR, 'latency.json'), JSON.stringify(report, null, 2) + '\n');
+    const f = (x) => (x == null ? 'n/a' : `${x.toFixed(1)} ms`);
+    const line = (name, r) => `${name} ${r.count} (p50 ${f(r.p50)}, p95 ${f(r.p95)}, max ${f(r.max)})`;
     console.log(
-      `latency: ${report.count} redraws (${report.keyboard} keyboard, ${report.mouse} mouse), ` +
-        `p50 ${report.p50?.toFixed(1)} ms, p95 ${report.p95?.toFixed(1)} ms, max ${report.max?.toFixed(1)} ms; ` +
-        `exact run: sim ${report.sim_ms} ms, draw ${report.draw_ms} ms`,
+      `latency: ${line('exact', report.exact)}; ${line('preview', report.preview)}; ` +
+        `long tasks (> 50 ms) ${report.longTasks.count}; exact run: sim ${report.sim_ms} ms, draw ${report.draw_ms} ms; ` +
+        `load ${report.load.map((x) => x.toFixed(2)).join(' ')}`,
     );
   } finally {
     await context.close();
