@@ -18,9 +18,10 @@
 //! pace); an older one, or an error that is no longer the newest generation's, is dropped as
 //! stale. Runs are drawn on the canvases on screen only until the control has been quiet for
 //! [`SETTLE_MS`]; then the exact run is drawn on every canvas ([`Command::DrawAll`] when it was
-//! already on screen). Letting a control go only hurries the exact run after a preview: the
-//! canvases off screen are nobody's wait (they are drawn when they scroll in), and a held arrow
-//! key lets go at every step.
+//! already on screen). Letting a moving control go only hurries the exact run after a preview:
+//! the canvases off screen are nobody's wait (they are drawn when they scroll in), and a held
+//! arrow key lets go at every step. A change made in one go (a select, a button, a typed value)
+//! has its exact run drawn on every canvas at once.
 //!
 //! The driver ([`crate::runner`]) feeds it events and carries out the [`Command`]s each returns:
 //! [`Scheduler::edit`] → ([`Command::QueueJob`]) → [`Scheduler::take_job`] (the job runs) →
@@ -121,6 +122,9 @@ pub struct Scheduler {
     /// The control was let go since the parameters last changed: the exact run after a preview
     /// is asked for at once.
     released: bool,
+    /// The last change came with its release (a select, a button, a typed value, a slider set
+    /// in one step): a change made in one go, whose exact run is drawn on every canvas at once.
+    discrete: bool,
     /// No input for [`SETTLE_MS`] since the parameters last changed: the exact run is drawn on
     /// every canvas.
     rest: bool,
@@ -177,6 +181,7 @@ impl Scheduler {
             return out;
         }
         self.released = released;
+        self.discrete = released;
         self.rest = false;
         self.cancel(&mut out);
         self.newest += 1;
@@ -256,7 +261,7 @@ impl Scheduler {
         if !newer || (!ok && !newest) {
             return (Verdict::Stale, out);
         }
-        let all = !ok || (req.exact && newest && self.rest);
+        let all = !ok || (req.exact && newest && (self.rest || self.discrete));
         self.screen = Some(Screen {
             generation: req.generation,
             exact: req.exact,
@@ -464,7 +469,7 @@ mod tests {
     #[test]
     fn coarse_parameters_need_no_preview() {
         let mut s = settled(100.0);
-        s.edit(true, true, Some(1.0));
+        s.edit(true, false, Some(1.0));
         assert_eq!(s.take_job(true), vec![Send(req(3, 2, true))]);
         assert_eq!(
             s.answered(3, true, 100.0),
@@ -562,6 +567,26 @@ mod tests {
         );
         assert_eq!(s.timer_fired(), vec![WriteUrl, DrawAll]);
         assert!(s.idle());
+    }
+
+    #[test]
+    fn a_change_made_in_one_go_is_drawn_on_every_canvas_at_once() {
+        for exact_ms in [10.0, 100.0] {
+            let mut s = settled(exact_ms);
+            assert_eq!(s.edit(true, true, Some(1.0)), vec![WriteUrl, QueueJob]);
+            let first = s.take_job(false);
+            if exact_ms > LIVE_BUDGET_MS {
+                assert_eq!(first, vec![Send(req(3, 2, false))]);
+                assert_eq!(s.answered(3, true, 2.0).1, vec![ArmTimer { delay_ms: 0 }]);
+                assert_eq!(s.timer_fired(), vec![WriteUrl, Send(req(4, 2, true))]);
+            }
+            let id = if exact_ms > LIVE_BUDGET_MS { 4 } else { 3 };
+            assert_eq!(
+                s.answered(id, true, exact_ms),
+                (show(Scope::All, Some(1.0)), vec![WriteUrl])
+            );
+            assert!(s.idle());
+        }
     }
 
     #[test]
