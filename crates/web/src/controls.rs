@@ -21,15 +21,18 @@ pub enum Group {
     Estimate,
     /// Trajectory and integration.
     Simulation,
+    /// A real robot's loop: control rate, delay, sensor noise (MODEL.md Section 13).
+    RealRobot,
 }
 
 impl Group {
     /// Every group, in display order.
-    pub const ALL: [Group; 6] = [
+    pub const ALL: [Group; 7] = [
         Group::Impedance,
         Group::Gains,
         Group::Wall,
         Group::Force,
+        Group::RealRobot,
         Group::Estimate,
         Group::Simulation,
     ];
@@ -43,6 +46,7 @@ impl Group {
             Group::Force => "Force reference and actuator saturation",
             Group::Estimate => "Model mismatch: the controller's estimates (true: l1 0.38, l2 0.29, m1 1.4, m2 0.8, g 9.8)",
             Group::Simulation => "Trajectory and integration",
+            Group::RealRobot => "Real robot: control rate, delay and sensor noise (MODEL.md §13)",
         }
     }
 }
@@ -114,6 +118,11 @@ pub static SLIDERS: &[Slider] = &[
     s("estimate.l1", Group::Estimate, 0.05, 1.0, 0.005),
     s("estimate.l2", Group::Estimate, 0.05, 1.0, 0.005),
     s("estimate.g", Group::Estimate, 0.0, 20.0, 0.1),
+    s("controller.delay_ticks", Group::RealRobot, 0.0, 5.0, 1.0),
+    s("sensor.position_noise", Group::RealRobot, 0.0, 1e-4, 1e-6),
+    s("sensor.velocity_noise", Group::RealRobot, 0.0, 0.05, 0.001),
+    s("sensor.force_noise", Group::RealRobot, 0.0, 1.0, 0.01),
+    s("sensor.seed", Group::RealRobot, 0.0, 100.0, 1.0),
     s("trajectory.frequency", Group::Simulation, 0.0, 20.0, 0.1),
     s("sim.duration", Group::Simulation, 0.5, 20.0, 0.5),
     s("sim.dt", Group::Simulation, 1e-5, 5e-3, 1e-5),
@@ -121,6 +130,39 @@ pub static SLIDERS: &[Slider] = &[
 
 /// The default torque limit put in when the limit is switched on, N m.
 pub const DEFAULT_TORQUE_LIMIT: f64 = 100.0;
+
+/// The control rates of the rate slider, Hz, fastest first: each a whole number of steps at the
+/// paper's dt = 1e-4 s (MODEL.md Section 13).
+pub const RATES: [f64; 7] = [5000.0, 2000.0, 1000.0, 500.0, 250.0, 200.0, 100.0];
+
+/// The rate slider's dotted path.
+pub const RATE: &str = "controller.rate_hz";
+
+/// The position of a rate on the rate slider (the nearest offered rate).
+pub fn rate_index(rate: f64) -> usize {
+    RATES
+        .iter()
+        .enumerate()
+        .min_by(|a, b| (a.1 - rate).abs().total_cmp(&(b.1 - rate).abs()))
+        .map_or(0, |(i, _)| i)
+}
+
+/// The names a lesson may list as a step's controls: every slider's path, the rate slider,
+/// the switches' ids and the menus' paths.
+pub fn control_names() -> Vec<String> {
+    let mut out: Vec<String> = SLIDERS.iter().map(|s| s.path.to_string()).collect();
+    out.push(RATE.to_string());
+    out.push("wall-enabled".into());
+    out.push("torque-limit-enabled".into());
+    out.push(crate::switches::sampled_loop().id.into());
+    for t in crate::switches::Term::ALL {
+        out.push(t.switch(impedance_core::params::ControllerKind::Robust).id.into());
+    }
+    for c in ["scenario", "controller.kind", "controller.force_map", "controller.regressor"] {
+        out.push(c.into());
+    }
+    out
+}
 
 impl Slider {
     /// The core's description of the field (symbol, unit, validation range).
@@ -313,6 +355,18 @@ mod tests {
             .unwrap();
         assert_eq!(gamma.per_axis().count(), 0);
         assert!(!gamma.is_axis_of_pair());
+    }
+
+    #[test]
+    fn the_rates_are_whole_steps_and_found_again() {
+        let mut p = Params::preset(Scenario::Paper3);
+        for (i, r) in RATES.iter().enumerate() {
+            p.controller.rate_hz = Some(*r);
+            assert!(p.validate().is_ok(), "{r} Hz");
+            assert_eq!(rate_index(*r), i);
+        }
+        assert_eq!(rate_index(990.0), 2);
+        assert!(control_names().iter().any(|n| n == "term-u"));
     }
 
     #[test]

@@ -13,6 +13,10 @@
 //! | [`render`] | what to draw when (visible and dirty sets, one canvas per task) and the canvases' sizes |
 //! | [`plot`] | the plots as an enum and their drawing (charts, legend, axis grid, the arm) |
 //! | [`playback`] | the arm's animation |
+//! | [`handson`], [`ring`] | the hands-on mode's loop driver and its scrolling window (pure) |
+//! | [`live`] | the hands-on mode in the browser: animation frames, the pointer's hand, the live canvases |
+//! | [`lessons`] | the built-in lessons (`lessons/*.toml`), their validation (pure) |
+//! | [`switches`] | the switches of the terms of (47) and of the sampled loop, with their memory (pure) |
 //! | [`export`] | CSV, JSON and PNG downloads |
 //! | [`components`] | the panels of the page |
 //! | [`telemetry`] | the test contract `window.__impedanceLab` |
@@ -26,13 +30,18 @@ pub mod components;
 pub mod controls;
 pub mod export;
 pub mod flat;
+pub mod handson;
+pub mod lessons;
+pub mod live;
 pub mod playback;
 pub mod plot;
 pub mod query;
 pub mod render;
 pub mod runner;
 pub mod scheduler;
+pub mod ring;
 pub mod state;
+pub mod switches;
 pub mod telemetry;
 pub mod worker;
 

@@ -65,6 +65,53 @@ fn short(s: &str) -> String {
     t
 }
 
+/// The query's keys that are the page's own, not parameters: the lesson step, presenter mode
+/// and the mode (`?lesson=NAME&step=N`, `?present=1`, `?mode=hands-on`).
+pub const PAGE_KEYS: [&str; 4] = ["lesson", "step", "present", "mode"];
+
+/// The page's own keys of a query.
+#[derive(Clone, Debug, Default, PartialEq, Eq)]
+pub struct PageQuery {
+    /// `lesson=NAME`.
+    pub lesson: Option<String>,
+    /// `step=N`, counted from 1.
+    pub step: Option<usize>,
+    /// `present=1`.
+    pub present: bool,
+    /// `mode=hands-on`.
+    pub hands_on: bool,
+}
+
+/// Reads the page's own keys from decoded query pairs.
+pub fn page(pairs: &[(String, String)]) -> PageQuery {
+    let get = |k: &str| pairs.iter().rev().find(|(n, _)| n == k).map(|(_, v)| v.as_str());
+    PageQuery {
+        lesson: get("lesson").map(str::to_string),
+        step: get("step").and_then(|v| v.trim().parse().ok()),
+        present: matches!(get("present"), Some("1" | "true" | "")),
+        hands_on: get("mode") == Some("hands-on"),
+    }
+}
+
+/// The query `params_query` (from [`write`]) with the page's own keys set as `keys` says
+/// (`None` removes one) and the others kept from `current` (the address bar's query).
+pub fn with_page_keys(params_query: &str, current: &str, keys: &[(&str, Option<String>)]) -> String {
+    let mut out = params_query.to_string();
+    for k in PAGE_KEYS {
+        let value = match keys.iter().find(|(n, _)| *n == k) {
+            Some((_, v)) => v.clone(),
+            None => pairs(current).into_iter().rev().find(|(n, _)| n == k).map(|(_, v)| v),
+        };
+        if let Some(v) = value {
+            out.push('&');
+            out.push_str(k);
+            out.push('=');
+            out.push_str(&percent_encode(&v));
+        }
+    }
+    out
+}
+
 /// Reads the parameters from decoded query pairs. Returns the parameters (always valid) and one
 /// message per field that could not be used (that field keeps its preset value).
 pub fn read(pairs: &[(String, String)]) -> (Params, Vec<String>) {
@@ -81,7 +128,8 @@ pub fn read(pairs: &[(String, String)]) -> (Params, Vec<String>) {
             )),
         }
     }
-    for (k, v) in pairs.iter().filter(|(k, _)| k != "scenario") {
+    let param = |k: &String| k != "scenario" && !PAGE_KEYS.contains(&k.as_str());
+    for (k, v) in pairs.iter().filter(|(k, _)| param(k)) {
         let mut b = builder.clone();
         let default = builder
             .build()
@@ -189,6 +237,28 @@ mod tests {
         assert!(m.is_empty(), "{m:?}");
         assert_eq!(r, p);
         assert_eq!(write(&Params::preset(Scenario::Paper2)), "scenario=paper-2");
+    }
+
+    #[test]
+    fn the_page_keys_are_not_parameters_and_are_kept() {
+        let (p, m) = read_str("scenario=paper-3&lesson=contact-force&step=2&present=1&mode=hands-on");
+        assert!(m.is_empty(), "{m:?}");
+        assert_eq!(p.scenario, Scenario::Paper3);
+        let q = page(&pairs("?lesson=contact-force&step=2&present=1&mode=hands-on"));
+        assert_eq!(
+            q,
+            PageQuery {
+                lesson: Some("contact-force".into()),
+                step: Some(2),
+                present: true,
+                hands_on: true
+            }
+        );
+        assert_eq!(page(&pairs("?step=x")), PageQuery::default());
+        let url = with_page_keys("scenario=paper-1", "?lesson=a&step=3&controller.gamma=1", &[]);
+        assert_eq!(url, "scenario=paper-1&lesson=a&step=3");
+        let url = with_page_keys("scenario=paper-1", "?lesson=a&step=3", &[("step", Some("4".into())), ("lesson", None)]);
+        assert_eq!(url, "scenario=paper-1&step=4");
     }
 
     #[test]

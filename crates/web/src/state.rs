@@ -14,7 +14,9 @@ use impedance_core::{Metrics, Params, Run, SimError};
 use leptos::prelude::*;
 
 use crate::controls::DEFAULT_TORQUE_LIMIT;
+use crate::lessons::{self, Mode, Step};
 use crate::plot::{PlotKind, View};
+use crate::switches::Memory;
 
 /// The step of the coarse preview run while a control moves, s.
 pub const PREVIEW_DT: f64 = 1e-3;
@@ -90,6 +92,37 @@ impl Views {
     }
 }
 
+/// The lesson step on screen: which lesson, which step, and the answer picked (counted from 0).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct LessonAt {
+    /// Index into [`lessons::list`].
+    pub lesson: usize,
+    /// Index of the step.
+    pub step: usize,
+    /// The choice picked, once picked.
+    pub picked: Option<usize>,
+}
+
+impl LessonAt {
+    /// The step's data.
+    pub fn step(&self) -> Option<&'static Step> {
+        lessons::list().get(self.lesson)?.steps.get(self.step)
+    }
+}
+
+/// The hands-on loop as the controls show it (updated a few times a second, not per frame).
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct LiveStatus {
+    /// The loop's time, s.
+    pub t: f64,
+    /// Advancing (not paused, not stopped).
+    pub running: bool,
+    /// The error that stopped it.
+    pub error: Option<String>,
+    /// The impedance achieved over the window (MODEL.md Section 16), per axis.
+    pub fit: [Option<impedance_core::apparent::Apparent>; 2],
+}
+
 /// The page's reactive state. `Copy`: every field is a handle into Leptos' arena.
 #[derive(Clone, Copy)]
 pub struct Lab {
@@ -111,6 +144,18 @@ pub struct Lab {
     pub torque_memory: RwSignal<f64>,
     /// Each plot's view.
     pub views: RwSignal<Views>,
+    /// The mode: the 5-second runs (the default) or hands-on.
+    pub mode: RwSignal<Mode>,
+    /// Presenter mode: large type, thick lines, the lesson step's controls only.
+    pub present: RwSignal<bool>,
+    /// The values the switches turned off ([`crate::switches`]).
+    pub memory: RwSignal<Memory>,
+    /// The lesson step on screen.
+    pub lesson: RwSignal<Option<LessonAt>>,
+    /// The list of lessons is open.
+    pub lessons_open: RwSignal<bool>,
+    /// The hands-on loop's status.
+    pub live: RwSignal<LiveStatus>,
 }
 
 /// The page's state from the context (every component runs under [`Lab::provide`]).
@@ -139,6 +184,12 @@ impl Lab {
             },
             torque_memory: RwSignal::new(torque),
             views: RwSignal::new(Views::default()),
+            mode: RwSignal::new(Mode::Runs),
+            present: RwSignal::new(false),
+            memory: RwSignal::new(Memory::default()),
+            lesson: RwSignal::new(None),
+            lessons_open: RwSignal::new(false),
+            live: RwSignal::new(LiveStatus::default()),
         }
     }
 
@@ -206,6 +257,31 @@ impl Lab {
     /// Removes the ghost.
     pub fn unpin(&self) {
         self.ghost.set(None);
+    }
+
+    /// The lesson step on screen (tracked).
+    pub fn step(&self) -> Option<&'static Step> {
+        self.lesson.with(|l| l.and_then(|l| l.step()))
+    }
+
+    /// Whether the lesson step on screen asks to look at plot or panel `name` (tracked).
+    pub fn looking(&self, name: &str) -> bool {
+        self.step().is_some_and(|s| s.look.iter().any(|n| n == name))
+    }
+
+    /// Whether plot or panel `name` is veiled until the student picks an answer (tracked).
+    pub fn veiled(&self, name: &str) -> bool {
+        let unanswered = self.lesson.with(|l| l.is_some_and(|l| l.picked.is_none()));
+        unanswered && self.step().is_some_and(|s| s.veils()) && self.looking(name)
+    }
+
+    /// Whether the control `name` (a slider path, a switch id, a menu path) is shown: always,
+    /// but in presenter mode during a lesson, where only the step's controls are (tracked).
+    pub fn control_shown(&self, name: &str) -> bool {
+        if !self.present.get() {
+            return true;
+        }
+        self.step().is_none_or(|s| s.shows_control(name))
     }
 
     /// The number of samples of the run on screen (tracked).

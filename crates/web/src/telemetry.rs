@@ -18,6 +18,9 @@
 //! | `refineMs` | number[] | per exact run: its simulation plus drawing time, ms |
 //! | `idle()` | function → bool | nothing queued, armed, computing or left to draw: the page shows the final run of its parameters |
 //! | `shownParam(path)` | function → string or null | the value (JSON text) at a dotted path of the parameters of the run on screen; `null` before a run or for an unknown path |
+//! | `lessons` | string[] | the names of the built-in lessons, in the list's order (`?lesson=NAME&step=N` opens one) |
+//! | `lesson` | object or null | the lesson step on screen: `{ name, step, picked, answer }` (`step` counted from 1; `picked` and `answer` are choice numbers counted from 1, `picked` null until the pick); null without a lesson |
+//! | `handsOn` | object | the hands-on loop, updated every frame: `{ running, paused, t, x: [x1, x2], fe: [f1, f2], ee_px: [px, py], grabbed, error, frames, workMs }`: `t` the loop's time (s), `x` the end effector (m), `fe` the force on it (N, Fe), `ee_px` the end effector in CSS pixels from the arm canvas's (`canvas[data-live="arm"]`) top left corner, `grabbed` whether a hand pulls, `error` the message that stopped the loop or null, `workMs` the last frames' work (simulation and drawing, ms); `{ running: false }` before the mode is first opened |
 //!
 //! A redraw counts once when its last canvas is drawn: an exact run draws the on-screen canvases
 //! at once and the others one per task; pinning and unpinning redraw every canvas.
@@ -119,7 +122,82 @@ pub fn install(lab: Lab, idle: impl Fn() -> bool + 'static) {
             .map_or(JsValue::NULL, |v| JsValue::from_str(&path::value_text(&v)))
     });
     set(&o, "shownParam", &shown.into_js_value());
+    let names: js_sys::Array = crate::lessons::list()
+        .iter()
+        .map(|l| JsValue::from_str(&l.name))
+        .collect();
+    set(&o, "lessons", &names);
+    set(&o, "lesson", &JsValue::NULL);
+    let live: JsValue = js_sys::Object::new().into();
+    set(&live, "running", &false.into());
+    set(&o, "handsOn", &live);
     set(&w, NAME, &o);
+}
+
+/// The lesson step on screen: lesson `name`, `step` and the choices `picked` and `answer`
+/// (all counted from 1), or none.
+pub fn lesson(at: Option<(&str, usize, Option<usize>, usize)>) {
+    let Some(o) = lab_object() else { return };
+    let v = match at {
+        None => JsValue::NULL,
+        Some((name, step, picked, answer)) => {
+            let l: JsValue = js_sys::Object::new().into();
+            set(&l, "name", &name.into());
+            set(&l, "step", &(step as f64).into());
+            set(&l, "picked", &picked.map_or(JsValue::NULL, |p| (p as f64).into()));
+            set(&l, "answer", &(answer as f64).into());
+            l
+        }
+    };
+    set(&o, "lesson", &v);
+}
+
+/// What the hands-on loop publishes every frame.
+pub struct HandsOn<'a> {
+    /// Advancing.
+    pub running: bool,
+    /// Paused by the user.
+    pub paused: bool,
+    /// The loop's time, s.
+    pub t: f64,
+    /// The end effector, m.
+    pub x: [f64; 2],
+    /// The force on it, N.
+    pub fe: [f64; 2],
+    /// The end effector on the arm canvas, CSS px.
+    pub ee_px: [f64; 2],
+    /// A hand pulls.
+    pub grabbed: bool,
+    /// The error that stopped the loop.
+    pub error: Option<&'a str>,
+    /// Frames drawn.
+    pub frames: u64,
+    /// The last frames' work, ms.
+    pub work_ms: &'a [f64],
+}
+
+fn pair(v: [f64; 2]) -> JsValue {
+    js_sys::Array::of2(&v[0].into(), &v[1].into()).into()
+}
+
+/// Publishes the hands-on loop's state (`handsOn`).
+pub fn hands_on(h: &HandsOn<'_>) {
+    let Some(o) = lab_object() else { return };
+    let l = get(&o, "handsOn");
+    if !l.is_object() {
+        return;
+    }
+    set(&l, "running", &h.running.into());
+    set(&l, "paused", &h.paused.into());
+    set(&l, "t", &h.t.into());
+    set(&l, "x", &pair(h.x));
+    set(&l, "fe", &pair(h.fe));
+    set(&l, "ee_px", &pair(h.ee_px));
+    set(&l, "grabbed", &h.grabbed.into());
+    set(&l, "error", &h.error.map_or(JsValue::NULL, JsValue::from_str));
+    set(&l, "frames", &(h.frames as f64).into());
+    let work: js_sys::Array = h.work_ms.iter().map(|&m| JsValue::from_f64(m)).collect();
+    set(&l, "workMs", &work);
 }
 
 /// The first run (or its error) is on screen.

@@ -31,8 +31,10 @@ pub fn PlotCard(kind: PlotKind) -> impl IntoView {
         }
     });
     view! {
-        <section class="card plot-card" data-card=name>
+        <section class="card plot-card" data-card=name
+            class:highlight=move || lab.looking(name) class:veiled=move || lab.veiled(name)>
             <canvas data-plot=name aria-label=format!("plot {name}: {}", kind.title())></canvas>
+            <div class="veil-note">"Predict first: pick an answer"</div>
             <div class="plot-foot">
                 <p class="hint">{move || lab.params.with(|p| kind.hint(p))}</p>
                 <div class="tools">

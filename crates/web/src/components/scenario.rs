@@ -33,7 +33,7 @@ fn Choice(
         })
     };
     view! {
-        <div class="row">
+        <div class="row" hidden=move || !lab.control_shown(path)>
             <label for=id>{label}</label>
             <select id=id data-choice=path prop:value=value
                 on:change=move |ev| runner.set_path(path, Value::String(event_target_value(&ev)), ev.time_stamp(), true)>
@@ -65,10 +65,17 @@ pub fn ScenarioPanel() -> impl IntoView {
         lab.unpin();
         render.redraw(Reason::Unpin, Scope::All, None);
     };
+    // In presenter mode a lesson step shows its own controls only.
+    let lesson_only = move || lab.present.get() && lab.lesson.with(Option::is_some);
+    let any = move || {
+        ["scenario", "controller.kind", "controller.force_map", "controller.regressor"]
+            .iter()
+            .any(|p| lab.control_shown(p))
+    };
     view! {
-        <section class="group">
+        <section class="group" hidden=move || !any()>
             <h2>"Scenario and controller"</h2>
-            <div class="row">
+            <div class="row" hidden=move || !lab.control_shown("scenario")>
                 <label for="scenario">"Paper scenario"</label>
                 <select id="scenario" prop:value=move || lab.params.with(|p| p.scenario.name()) on:change=pick>
                     {Scenario::ALL.into_iter().map(|s| view! { <option value=s.name()>{s.name()}": "{s.title()}</option> }).collect_view()}
@@ -80,14 +87,14 @@ pub fn ScenarioPanel() -> impl IntoView {
                 options=&[("transpose", "Jᵀ Fe (physical)"), ("inverse", "J⁻¹ Fe (as printed)"), ("none", "none")]/>
             <Choice id="regressor" label="Regressor W" path="controller.regressor"
                 options=&[("christoffel", "Christoffel (Property 2 holds)"), ("table3", "Table 3 as printed")]/>
-            <div class="buttons">
+            <div class="buttons" hidden=lesson_only>
                 <button id="reset" title="Every parameter back to the paper's values for this scenario" on:click=reset>
                     "Reset to the paper's values"
                 </button>
                 <button id="pin" title="Keep the current run as a grey ghost on every plot" on:click=pin>"Pin as ghost"</button>
                 <button id="unpin" on:click=unpin>"Unpin"</button>
             </div>
-            <div class="buttons">
+            <div class="buttons" hidden=lesson_only>
                 <button id="export-csv" on:click=move |_| export::csv(lab)>"Export CSV"</button>
                 <button id="export-json" on:click=move |_| export::params_json(lab)>"Export parameters (JSON)"</button>
                 <button id="clear-messages" on:click=move |_| lab.messages.set(Vec::new())>"Clear messages"</button>

@@ -6,9 +6,12 @@ use impedance_core::params::path;
 use leptos::prelude::*;
 use serde_json::Value;
 
-use crate::controls::{format_number, parse_number, Group, Slider, SLIDERS};
+use crate::controls::{format_number, parse_number, rate_index, Group, Slider, RATE, RATES, SLIDERS};
 use crate::runner::use_runner;
 use crate::state::use_lab;
+use crate::switches::sampled_loop;
+
+use super::anatomy::SwitchRow;
 
 const TORQUE_LIMIT: &str = "controller.torque_limit";
 
@@ -19,14 +22,14 @@ fn Switch(group: Group) -> impl IntoView {
     let runner = use_runner();
     match group {
         Group::Wall => Some(view! {
-            <div class="row check">
+            <div class="row check" hidden=move || !lab.control_shown("wall-enabled")>
                 <input type="checkbox" id="wall-enabled" prop:checked=move || lab.params.with(|p| p.wall.enabled)
                     on:change=move |ev| runner.set_path("wall.enabled", Value::Bool(event_target_checked(&ev)), ev.time_stamp(), true)/>
                 <label for="wall-enabled">"Wall present (vertical, one-sided, at x = x_w)"</label>
             </div>
         }.into_any()),
         Group::Force => Some(view! {
-            <div class="row check">
+            <div class="row check" hidden=move || !lab.control_shown("torque-limit-enabled")>
                 <input type="checkbox" id="torque-limit-enabled"
                     prop:checked=move || lab.params.with(|p| p.controller.torque_limit.is_some())
                     on:change=move |ev| {
@@ -40,7 +43,48 @@ fn Switch(group: Group) -> impl IntoView {
                 <label for="torque-limit-enabled">"Torque limit on (actuator saturation |τ_i| ≤ τ_max)"</label>
             </div>
         }.into_any()),
+        Group::RealRobot => Some(view! { <SwitchRow switch=|_| sampled_loop()/> <RateRow/> }.into_any()),
         _ => None,
+    }
+}
+
+/// The control rate: a slider over the offered rates ([`RATES`]), greyed when the loop is
+/// continuous; with the linear model's verdict on the sampled loop.
+#[component]
+fn RateRow() -> impl IntoView {
+    let lab = use_lab();
+    let runner = use_runner();
+    let rate = move || lab.params.with(|p| p.controller.rate_hz);
+    let index = move || rate_index(rate().unwrap_or(1000.0));
+    let verdict = move || {
+        lab.params.with(|p| match impedance_core::sampling::predicted_radius(p) {
+            None => "Continuous-time control (the paper's): switch the sampled control on to set a rate.".to_string(),
+            Some(r) if r < 1.0 => format!("A linear model of the sampled loop: spectral radius {r:.3} < 1, stable."),
+            Some(r) => format!("A linear model of the sampled loop: spectral radius {r:.3} ≥ 1, unstable: expect a divergence."),
+        })
+    };
+    view! {
+        <div class="slider" class:off=move || rate().is_none() hidden=move || !lab.control_shown(RATE)>
+            <label for="p-rate">"f_c: control rate of the sampled loop, zero-order hold between ticks [Hz]"</label>
+            <div class="inputs">
+                <input type="range" id="p-rate" data-rate="" min="0" max=(RATES.len() - 1).to_string() step="1"
+                    aria-label="control rate f_c (Hz), fastest on the left" disabled=move || rate().is_none()
+                    prop:value=move || index().to_string()
+                    on:input=move |ev| {
+                        if let Some(r) = event_target_value(&ev).parse::<usize>().ok().and_then(|i| RATES.get(i)) {
+                            runner.set_path(RATE, serde_json::json!(r), ev.time_stamp(), false);
+                        }
+                    }
+                    on:change=move |ev| {
+                        if let Some(r) = event_target_value(&ev).parse::<usize>().ok().and_then(|i| RATES.get(i)) {
+                            runner.set_path(RATE, serde_json::json!(r), ev.time_stamp(), true);
+                        }
+                    }/>
+                <output id="p-rate-value" data-param-number=RATE>{move || rate().map_or("off".to_string(), format_number)}</output>
+                <span class="unit">"Hz"</span>
+            </div>
+            <p class="hint" id="rate-verdict">{verdict}</p>
+        </div>
     }
 }
 
@@ -82,8 +126,20 @@ pub fn GroupPanel(group: Group) -> impl IntoView {
             view! { <SliderRow s=s/> {disclosure} }
         })
         .collect_view();
+    let paths: Vec<&'static str> = SLIDERS
+        .iter()
+        .filter(|s| s.group == group)
+        .map(|s| s.path)
+        .chain(match group {
+            Group::Wall => vec!["wall-enabled"],
+            Group::Force => vec!["torque-limit-enabled"],
+            Group::RealRobot => vec!["sampled-loop", RATE],
+            _ => vec![],
+        })
+        .collect();
+    let any = move || paths.iter().any(|p| lab.control_shown(p));
     view! {
-        <section class="group">
+        <section class="group" hidden=move || !any()>
             <h2>{group.title()}</h2>
             <Switch group=group/>
             {rows}
@@ -123,12 +179,16 @@ fn SliderRow(s: &'static Slider) -> impl IntoView {
         }
         runner.set_path(s.path, s.json_value(v), at, released);
     };
-    let off = move || is_torque && lab.params.with(|p| p.controller.torque_limit.is_none());
+    let needs_rate = s.group == Group::RealRobot;
+    let no_rate = move || needs_rate && lab.params.with(|p| p.controller.rate_hz.is_none());
+    let off = move || (is_torque && lab.params.with(|p| p.controller.torque_limit.is_none())) || no_rate();
+    // A per-axis slider shows with its pair's slider in presenter mode.
+    let name = if s.is_axis_of_pair() { impedance_core::params::path::split_index(s.path).0 } else { s.path };
     view! {
-        <div class="slider" class:off=off>
+        <div class="slider" class:off=off hidden=move || !lab.control_shown(name)>
             <label for=id.clone()>{label.clone()}</label>
             <div class="inputs">
-                <input type="range" id=id data-param=s.path aria-label=label.clone()
+                <input type="range" id=id data-param=s.path aria-label=label.clone() disabled=no_rate
                     min=s.min.to_string() max=s.max.to_string() step=s.step.to_string()
                     prop:value=move || shown().map(format_number).unwrap_or_default()
                     on:input=move |ev| {
@@ -138,7 +198,7 @@ fn SliderRow(s: &'static Slider) -> impl IntoView {
                         if let Ok(v) = parse_number(&event_target_value(&ev)) { commit(v, ev.time_stamp(), true) }
                     }/>
                 <input type="number" id=number_id data-param-number=s.path node_ref=number_ref
-                    aria-label=format!("{label} (exact value)") step="any"
+                    aria-label=format!("{label} (exact value)") step="any" disabled=no_rate
                     on:input=move |ev| {
                         // While typing, only a value the parameters accept is applied (silently).
                         if let Ok(v) = parse_number(&event_target_value(&ev)) {

@@ -27,6 +27,10 @@ pub enum PlotKind {
     Sliding,
     /// eta, fixed or estimated.
     Eta,
+    /// The five terms of (47) of joint 1 (MODEL.md Section 15).
+    Terms1,
+    /// The five terms of (47) of joint 2.
+    Terms2,
 }
 
 /// The y axis of a view.
@@ -189,8 +193,24 @@ struct Info {
     views: &'static [View],
 }
 
+/// The five terms of (47) of one joint, in the order of the sum.
+macro_rules! terms {
+    ($m:ident, $f:ident, $g:ident, $u:ident, $r:ident) => {
+        &[
+            col($m, "τ_model = W p̂"),
+            col($f, "τ_force = Jᵀ Fe"),
+            col($g, "τ_γ = γ M̂ S_q"),
+            col($u, "u (39)"),
+            col($r, "u_r"),
+        ]
+    };
+}
+
+/// The views of the terms of (47): the first milliseconds exceed 1000 N m.
+const TERM_VIEWS: &[View] = &[View::SymLog(1.0), View::Full, View::After(0.2)];
+
 /// The table, in the order of [`PlotKind`]'s variants.
-const INFOS: [Info; 8] = {
+const INFOS: [Info; 10] = {
     use Column::*;
     [
         // PlotKind::X1
@@ -287,6 +307,26 @@ const INFOS: [Info; 8] = {
             axis: Axis::Linear,
             views: &[View::Full],
         },
+        // PlotKind::Terms1
+        Info {
+            name: "terms1",
+            title: "terms of (47), joint 1: τ1 = W p̂ + Jᵀ Fe + γ M̂ S_q + u + u_r",
+            y_label: "N m",
+            hint: "The anatomy of (47): each term's torque at joint 1. Switch terms off under \"The terms of (47)\" and watch the others take over.",
+            series: terms!(Tm1, Tf1, Tg1, U1, Ur1),
+            axis: Axis::Linear,
+            views: TERM_VIEWS,
+        },
+        // PlotKind::Terms2
+        Info {
+            name: "terms2",
+            title: "terms of (47), joint 2: τ2 = W p̂ + Jᵀ Fe + γ M̂ S_q + u + u_r",
+            y_label: "N m",
+            hint: "The same five terms at joint 2 (the elbow).",
+            series: terms!(Tm2, Tf2, Tg2, U2, Ur2),
+            axis: Axis::Linear,
+            views: TERM_VIEWS,
+        },
     ]
 };
 
@@ -296,16 +336,22 @@ fn info(kind: PlotKind) -> &'static Info {
 
 impl PlotKind {
     /// Every plot, in the page's order (X1 and the force first: they are what a slider moves).
-    pub const ALL: [PlotKind; 8] = [
+    pub const ALL: [PlotKind; 10] = [
         PlotKind::X1,
         PlotKind::Force,
         PlotKind::Arm,
         PlotKind::X2,
         PlotKind::Error,
         PlotKind::Torque,
+        PlotKind::Terms1,
+        PlotKind::Terms2,
         PlotKind::Sliding,
         PlotKind::Eta,
     ];
+
+    /// The plots of the hands-on mode, scrolling over the last seconds (the arm has a canvas
+    /// of its own there).
+    pub const LIVE: [PlotKind; 4] = [PlotKind::X1, PlotKind::Force, PlotKind::Terms1, PlotKind::Terms2];
 
     /// The canvas name, as in `canvas[data-plot="NAME"]`.
     pub fn name(self) -> &'static str {
@@ -330,6 +376,25 @@ impl PlotKind {
     /// The series drawn from the run (empty for the arm, which draws the run's geometry).
     pub fn series(self) -> &'static [Series] {
         info(self).series
+    }
+
+    /// The series of the hands-on mode's scrolling plot: the force has both axes there (the
+    /// hand pulls any way).
+    pub fn live_series(self) -> &'static [Series] {
+        const FORCE: &[Series] = &[col(Column::Fe1, "Fe1 (x)"), col(Column::Fe2, "Fe2 (y)")];
+        match self {
+            PlotKind::Force => FORCE,
+            _ => self.series(),
+        }
+    }
+
+    /// The caption of the hands-on mode's scrolling plot.
+    pub fn live_title(self) -> &'static str {
+        match self {
+            PlotKind::Force => "Force Fe on the end effector: the wall and your hand",
+            PlotKind::X1 => "X1: end-effector x, held Xd1 and modified X~d1",
+            _ => self.title(),
+        }
     }
 
     /// The plot's own y axis.
@@ -364,7 +429,11 @@ impl PlotKind {
 
     /// The horizontal reference lines of this plot for a run.
     pub fn levels(self, run: &Run) -> Vec<Level> {
-        let p = &run.params;
+        self.levels_of(&run.params)
+    }
+
+    /// The horizontal reference lines of this plot for a run of these parameters.
+    pub fn levels_of(self, p: &Params) -> Vec<Level> {
         let mut out = Vec::new();
         match self {
             PlotKind::X1 if p.wall.enabled => out.push(Level {
@@ -452,6 +521,8 @@ mod tests {
             (X2, "x2"),
             (Error, "error"),
             (Torque, "torque"),
+            (Terms1, "terms1"),
+            (Terms2, "terms2"),
             (Sliding, "sliding"),
             (Eta, "eta"),
         ];

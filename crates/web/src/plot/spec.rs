@@ -71,15 +71,35 @@ pub fn view_frame(kind: PlotKind, view: View, t_max: f64) -> (Axis, (f64, f64)) 
 fn series(
     run: &Run,
     value: impl Fn(&impedance_core::Sample) -> f64,
-    (t0, t1): (f64, f64),
+    span: (f64, f64),
     axis: Axis,
     columns: usize,
 ) -> Vec<(f64, f64)> {
     let s = &run.samples;
-    let first = s.partition_point(|x| x.t < t0);
-    let s = &s[first..];
-    let n = s.partition_point(|x| x.t <= t1);
-    let mut out = min_max_by(n, |i| s[i].t, |i| value(&s[i]), t0, t1, columns);
+    series_by(s.len(), |i| &s[i], value, span, axis, columns)
+}
+
+/// The same over any `n` samples in time order, read by index (a run's, or the hands-on
+/// window's ring).
+fn series_by<'a>(
+    n: usize,
+    at: impl Fn(usize) -> &'a impedance_core::Sample,
+    value: impl Fn(&impedance_core::Sample) -> f64,
+    (t0, t1): (f64, f64),
+    axis: Axis,
+    columns: usize,
+) -> Vec<(f64, f64)> {
+    let first = partition(n, |i| at(i).t < t0);
+    let last = partition(n, |i| at(i).t <= t1);
+    let len = last.saturating_sub(first);
+    let mut out = min_max_by(
+        len,
+        |i| at(first + i).t,
+        |i| value(at(first + i)),
+        t0,
+        t1,
+        columns,
+    );
     // The axis' map is increasing: the extremes of each column stay the extremes, so only the
     // kept points need mapping.
     if axis != Axis::Linear {
@@ -88,6 +108,72 @@ fn series(
         }
     }
     out
+}
+
+/// The first index in `0..n` for which `pred` is false (`pred` true then false along the
+/// indices).
+fn partition(n: usize, pred: impl Fn(usize) -> bool) -> usize {
+    let (mut lo, mut hi) = (0, n);
+    while lo < hi {
+        let mid = lo + (hi - lo) / 2;
+        if pred(mid) {
+            lo = mid + 1;
+        } else {
+            hi = mid;
+        }
+    }
+    lo
+}
+
+/// The hands-on mode's scrolling chart of `kind`: the last `window` seconds of `ring` (up to
+/// its newest sample), with the levels of the live parameters `p`.
+pub fn live_chart(
+    kind: PlotKind,
+    ring: &crate::ring::Ring,
+    p: &impedance_core::Params,
+    window: f64,
+    view: View,
+    columns: usize,
+) -> ChartSpec {
+    let now = ring.last().map_or(0.0, |s| s.t);
+    let span = ((now - window).max(0.0), now.max(window));
+    let (axis, _) = view_frame(kind, view, window);
+    let axis = match view {
+        View::After(_) => kind.axis(),
+        _ => axis,
+    };
+    let (a, b) = ring.slices();
+    let n = a.len() + b.len();
+    let at = |i: usize| if i < a.len() { &a[i] } else { &b[i - a.len()] };
+    let mut lines: Vec<Line> = kind
+        .live_series()
+        .iter()
+        .map(|s| Line {
+            label: s.label.text(p).to_string(),
+            color: s.color(),
+            points: series_by(n, at, |x| s.value(x), span, axis, columns),
+            dashed: false,
+        })
+        .collect();
+    lines.extend(kind.levels_of(p).into_iter().map(|l| Line {
+        label: l.label,
+        color: l.color,
+        points: vec![(span.0, axis.forward(l.value)), (span.1, axis.forward(l.value))],
+        dashed: true,
+    }));
+    ChartSpec {
+        title: match axis {
+            Axis::SymLog(c) if kind.axis() != axis => {
+                format!("{}, symmetric log (linear within ±{c})", kind.live_title())
+            }
+            _ => kind.live_title().to_string(),
+        },
+        y_label: kind.y_label(),
+        t_range: span,
+        axis,
+        lines,
+        ghost: Vec::new(),
+    }
 }
 
 /// Builds the chart `kind` of `run` in `view`, with the pinned run `ghost` under it,

@@ -189,8 +189,9 @@ impl Render {
         let Some(c) = canvas(kind) else {
             return Ok(());
         };
-        let scale = dpr();
-        self.fit(&c, kind, scale);
+        self.fit(&c, kind, dpr());
+        // Presenter mode draws larger text and thicker lines on the same pixels.
+        let scale = dpr() * crate::live::zoom(self.lab);
         let Some(shown) = self.lab.shown_now() else {
             return draw::placeholder(c, kind.title(), scale);
         };

@@ -292,16 +292,16 @@ mod tests {
         let mut c = with_visible(&[X1]);
         let plan = c.plan(Reason::Run, Scope::All);
         assert_eq!(plan.now, vec![X1]);
-        assert!(c.drawn(X1, 1.0).is_empty(), "seven canvases still to draw");
+        assert!(c.drawn(X1, 1.0).is_empty(), "nine canvases still to draw");
         let mut later = Vec::new();
         let mut done = Vec::new();
         while let Some(k) = c.next_later() {
             later.push(k);
             done.extend(c.drawn(k, 0.5));
         }
-        assert_eq!(later, vec![Force, Arm, X2, Error, Torque, Sliding, Eta]);
+        assert_eq!(later, vec![Force, Arm, X2, Error, Torque, Sliding, Eta, Terms1, Terms2]);
         assert_eq!(done.len(), 1);
-        assert_eq!(done[0].canvases.len(), 8);
+        assert_eq!(done[0].canvases.len(), PlotKind::ALL.len());
         assert!(c.settled());
     }
 
@@ -353,7 +353,7 @@ mod tests {
         let plan = c.plan(Reason::Run, Scope::Dirty);
         assert!(plan.now.is_empty(), "the visible canvas is clean");
         let done = run_out(&mut c, &plan);
-        assert_eq!(done[0].canvases.len(), 7);
+        assert_eq!(done[0].canvases.len(), PlotKind::ALL.len() - 1);
         let empty = c.plan(Reason::Run, Scope::Dirty);
         let done = run_out(&mut c, &empty);
         assert_eq!(done.len(), 1, "nothing dirty: finishes at once");

@@ -1,0 +1,109 @@
+//! The hands-on mode's pane: the arm canvas to grab and pull (pointer or touch), its toolbar
+//! (pause, reset, speed, the held point or the paper's trajectory, the hand's spring, a
+//! demonstration pull) and the plots scrolling over the last seconds.
+
+use leptos::prelude::*;
+
+use crate::handson::{Hold, HAND_STIFFNESS, SPEEDS};
+use crate::live::use_live;
+use crate::plot::PlotKind;
+use crate::render::{use_render, Reason, Scope};
+use crate::state::use_lab;
+
+/// The arm card of the hands-on mode.
+#[component]
+fn LiveArm() -> impl IntoView {
+    let lab = use_lab();
+    let live = use_live();
+    let status = move || {
+        lab.live.with(|l| match &l.error {
+            Some(e) => format!("Stopped at t = {:.3} s. {e}. Change a parameter and press Reset.", l.t),
+            None if l.running => format!("Running: t = {:.1} s", l.t),
+            None => format!("Paused at t = {:.1} s", l.t),
+        })
+    };
+    let stopped = move || lab.live.with(|l| l.error.is_some());
+    let paused_text = move || {
+        if lab.live.with(|l| l.running || l.error.is_some()) {
+            "❚❚ Pause"
+        } else {
+            "▶ Resume"
+        }
+    };
+    let hand_k = RwSignal::new(HAND_STIFFNESS);
+    view! {
+        <section class="card live-arm-card" data-card="live-arm"
+            class:highlight=move || lab.looking("live-arm")>
+            <canvas data-live="arm" class="live-arm" aria-label="The arm, live: drag the blue end effector to pull it"
+                on:pointerdown=move |ev| live.press(&ev)
+                on:pointermove=move |ev| live.drag(&ev)
+                on:pointerup=move |ev| live.release(&ev)
+                on:pointercancel=move |ev| live.release(&ev)
+                on:lostpointercapture=move |ev| live.release(&ev)></canvas>
+            <div class="player live-tools">
+                <button id="live-pause" on:click=move |_| live.toggle_pause()>{paused_text}</button>
+                <button id="live-reset" title="Start again from rest at t = 0" on:click=move |_| live.reset()>"⟲ Reset"</button>
+                <label for="live-speed">"speed"</label>
+                <select id="live-speed" on:change=move |ev| {
+                    if let Ok(v) = event_target_value(&ev).parse::<f64>() { live.set_speed(v) }
+                }>
+                    {SPEEDS.iter().map(|s| view! { <option value=s.to_string()>{format!("{s}×")}</option> }).collect_view()}
+                </select>
+                <button id="live-demo" title="Pull the end effector 5 cm to the right for 2 s" on:click=move |_| live.demo_pull(0.05)>"Pull 5 cm →"</button>
+            </div>
+            <div class="player live-tools">
+                <input type="checkbox" id="live-paper" prop:checked=move || { lab.live.track(); live.hold() == Hold::Paper }
+                    on:change=move |ev| live.set_hold(if event_target_checked(&ev) { Hold::Paper } else { Hold::Fixed })/>
+                <label for="live-paper">"follow the paper's moving trajectory"</label>
+                <label for="live-hand">"hand spring"</label>
+                <input type="range" id="live-hand" min="50" max="2000" step="10" prop:value=move || hand_k.get().to_string()
+                    on:input=move |ev| {
+                        if let Ok(v) = event_target_value(&ev).parse::<f64>() {
+                            hand_k.set(v);
+                            live.set_hand_stiffness(v);
+                        }
+                    }/>
+                <span class="unit">{move || format!("{} N/m", hand_k.get())}</span>
+            </div>
+            <p class="live-status" id="live-status" class:bad=stopped role="status">{status}</p>
+        </section>
+    }
+}
+
+/// A scrolling plot of the hands-on mode.
+#[component]
+fn LiveCard(kind: PlotKind) -> impl IntoView {
+    let lab = use_lab();
+    let render = use_render();
+    let name = kind.name();
+    let views = kind.views();
+    let chooser = (views.len() > 1).then(|| {
+        let pick = move |ev: leptos::ev::Event| {
+            if let Some(view) = kind.view_named(&event_target_value(&ev)) {
+                lab.views.update(|v| v.set(kind, view));
+                render.redraw(Reason::View, Scope::One(kind), None);
+            }
+        };
+        view! {
+            <select class="view" aria-label=format!("{}: view", kind.live_title())
+                prop:value=move || lab.views.with(|v| v.of(kind).name()) on:change=pick>
+                {views.iter().map(|v| view! { <option value=v.name()>{v.label()}</option> }).collect_view()}
+            </select>
+        }
+    });
+    view! {
+        <section class="card plot-card" data-card=name class:highlight=move || lab.looking(name)>
+            <canvas data-live=name aria-label=format!("live plot {name}: {}", kind.live_title())></canvas>
+            <div class="plot-foot"><p class="hint">"The last 5 s of the live loop."</p><div class="tools">{chooser}</div></div>
+        </section>
+    }
+}
+
+/// The hands-on pane.
+#[component]
+pub fn HandsOnPane() -> impl IntoView {
+    view! {
+        <LiveArm/>
+        {PlotKind::LIVE.into_iter().map(|k| view! { <LiveCard kind=k/> }).collect_view()}
+    }
+}

@@ -1,0 +1,214 @@
+//! The lessons: the list (opened by the "Lessons" control), the card of the step on screen
+//! (its text, its question and the answer once picked, the way to the next step), and the
+//! actions that open a step and reveal its answer. The lessons' data is [`crate::lessons`].
+
+use leptos::prelude::*;
+
+use crate::browser::{now_ms, replace_query, search};
+use crate::lessons::{self, Mode};
+use crate::live::{use_live, Live};
+use crate::query;
+use crate::runner::{use_runner, Runner};
+use crate::state::{use_lab, Lab, LessonAt};
+use crate::telemetry;
+
+/// Writes the mode, presenter mode and the lesson step into the address bar.
+pub fn write_page_keys(lab: Lab) {
+    let at = lab.lesson.get_untracked();
+    let name = at.and_then(|a| lessons::list().get(a.lesson)).map(|l| l.name.clone());
+    let params = lab.params.with_untracked(query::write);
+    let keys = [
+        ("lesson", name),
+        ("step", at.map(|a| (a.step + 1).to_string())),
+        ("present", lab.present.get_untracked().then(|| "1".to_string())),
+        ("mode", (lab.mode.get_untracked() == Mode::HandsOn).then(|| "hands-on".to_string())),
+    ];
+    replace_query(&query::with_page_keys(&params, &search(), &keys));
+}
+
+/// Publishes the lesson step in the test contract.
+fn publish(lab: Lab) {
+    let at = lab.lesson.get_untracked();
+    let info = at.and_then(|a| {
+        let l = lessons::list().get(a.lesson)?;
+        let s = l.steps.get(a.step)?;
+        Some((l.name.as_str(), a.step + 1, a.picked.map(|p| p + 1), s.question.answer))
+    });
+    telemetry::lesson(info);
+}
+
+/// Switches the mode (the hands-on loop starts with its mode).
+pub fn set_mode(lab: Lab, live: Live, mode: Mode) {
+    if lab.mode.get_untracked() != mode {
+        lab.mode.set(mode);
+    }
+    if mode == Mode::HandsOn {
+        live.start();
+    }
+    write_page_keys(lab);
+}
+
+/// Opens step `step` of lesson `lesson` (indices): its setup, its mode, the question unanswered.
+pub fn open(lab: Lab, runner: Runner, live: Live, lesson: usize, step: usize) {
+    let Some(s) = lessons::list().get(lesson).and_then(|l| l.steps.get(step)) else {
+        lab.say(format!("Lessons: no step {} in lesson {}", step + 1, lesson + 1));
+        return;
+    };
+    lab.lessons_open.set(false);
+    lab.lesson.set(Some(LessonAt { lesson, step, picked: None }));
+    match s.params() {
+        Ok(p) => runner.edit(p, now_ms(), true),
+        Err(e) => lab.say(format!("Lesson setup: {e}")),
+    }
+    if s.mode == Mode::HandsOn {
+        set_mode(lab, live, Mode::HandsOn);
+        live.reset();
+    } else {
+        set_mode(lab, live, Mode::Runs);
+    }
+    publish(lab);
+}
+
+/// Opens a lesson step by the URL's `lesson` name and `step` (counted from 1); a bad name or
+/// step is a message.
+pub fn open_named(lab: Lab, runner: Runner, live: Live, name: &str, step: Option<usize>) {
+    match lessons::find(name) {
+        Some((i, l)) => {
+            let n = step.unwrap_or(1);
+            if n == 0 || n > l.steps.len() {
+                lab.say(format!("URL: step = {n} ignored: lesson {name} has steps 1 to {}", l.steps.len()));
+                open(lab, runner, live, i, 0);
+            } else {
+                open(lab, runner, live, i, n - 1);
+            }
+        }
+        None => lab.say(format!(
+            "URL: lesson = `{}` ignored: no such lesson (the lessons: {})",
+            name.chars().take(40).collect::<String>(),
+            lessons::list().iter().map(|l| l.name.as_str()).collect::<Vec<_>>().join(", ")
+        )),
+    }
+}
+
+/// The student picks choice `choice` (from 0): the answer is revealed, by new parameters or
+/// by unveiling the plot, and in hands-on mode by a demonstration pull.
+pub fn pick(lab: Lab, runner: Runner, live: Live, choice: usize) {
+    let Some(at) = lab.lesson.get_untracked() else { return };
+    if at.picked.is_some() {
+        return;
+    }
+    let Some(s) = at.step() else { return };
+    lab.lesson.set(Some(LessonAt { picked: Some(choice), ..at }));
+    if !s.question.reveal.is_empty() {
+        match s.revealed() {
+            Ok(p) => runner.edit(p, now_ms(), true),
+            Err(e) => lab.say(format!("Lesson reveal: {e}")),
+        }
+    }
+    if let Some(dx) = s.question.pull {
+        if s.mode == Mode::HandsOn {
+            live.demo_pull(dx);
+        }
+    }
+    publish(lab);
+}
+
+/// Closes the lesson.
+pub fn close(lab: Lab) {
+    lab.lesson.set(None);
+    publish(lab);
+    write_page_keys(lab);
+}
+
+/// The list of lessons.
+#[component]
+pub fn LessonList() -> impl IntoView {
+    let lab = use_lab();
+    let runner = use_runner();
+    let live = use_live();
+    let broken = lessons::all().as_ref().err().cloned();
+    view! {
+        <div class="lesson-list" id="lesson-list" role="dialog" aria-label="Lessons" hidden=move || !lab.lessons_open.get()>
+            <div class="lesson-list-head">
+                <h2>"Lessons: follow the paper, predict, then see"</h2>
+                <button id="lessons-close" on:click=move |_| lab.lessons_open.set(false)>"Close"</button>
+            </div>
+            {broken.map(|e| view! { <p class="error">{e}</p> })}
+            <ol>
+                {lessons::list().iter().enumerate().map(|(i, l)| view! {
+                    <li>
+                        <button class="lesson-open" data-lesson=l.name.clone() on:click=move |_| open(lab, runner, live, i, 0)>
+                            {l.title.clone()}
+                        </button>
+                        <span class="hint">{format!("{} steps", l.steps.len())}" · "{l.summary.clone()}</span>
+                    </li>
+                }).collect_view()}
+            </ol>
+        </div>
+    }
+}
+
+/// The card of the lesson step on screen.
+#[component]
+pub fn LessonCard() -> impl IntoView {
+    let lab = use_lab();
+    let runner = use_runner();
+    let live = use_live();
+    let body = move || {
+        let at = lab.lesson.get()?;
+        let lesson = lessons::list().get(at.lesson)?;
+        let s = lesson.steps.get(at.step)?;
+        let n = lesson.steps.len();
+        let q = &s.question;
+        let answer = q.answer.saturating_sub(1);
+        let choices = q
+            .choices
+            .iter()
+            .enumerate()
+            .map(|(i, c)| {
+                let class = match at.picked {
+                    None => "choice",
+                    Some(_) if i == answer => "choice right",
+                    Some(p) if p == i => "choice wrong",
+                    Some(_) => "choice",
+                };
+                view! {
+                    <li><button class=class data-choice-index=(i + 1).to_string() disabled=at.picked.is_some()
+                        on:click=move |_| pick(lab, runner, live, i)>{c.clone()}</button></li>
+                }
+            })
+            .collect_view();
+        let hint = if s.veils() {
+            "Predict first: the highlighted plot is veiled until you pick."
+        } else if s.mode == Mode::HandsOn {
+            "Predict, then pick: the page pulls the arm for you (or pull it yourself)."
+        } else {
+            "Predict, then pick: the run changes to show the answer."
+        };
+        let reveal = match at.picked {
+            Some(p) => {
+                let verdict = if p == answer { "Right." } else { "Not quite." };
+                view! { <p class="explain" id="lesson-explain"><b>{verdict}</b>" "{q.explain.clone()}</p> }.into_any()
+            }
+            None => view! { <p class="explain hint">{hint}</p> }.into_any(),
+        };
+        let prev = (at.step > 0).then(|| {
+            view! { <button id="lesson-prev" on:click=move |_| open(lab, runner, live, at.lesson, at.step - 1)>"← Back"</button> }
+        });
+        let next = (at.step + 1 < n).then(|| {
+            view! { <button id="lesson-next" class="primary" on:click=move |_| open(lab, runner, live, at.lesson, at.step + 1)>"Next step →"</button> }
+        });
+        Some(view! {
+            <section class="lesson-card" id="lesson-card" data-lesson=lesson.name.clone() data-step=(at.step + 1).to_string()>
+                <p class="lesson-where">{format!("{} · step {} of {n}", lesson.title, at.step + 1)}</p>
+                <h2 id="lesson-title">{s.title.clone()}</h2>
+                <p class="lesson-text" id="lesson-text">{s.text.clone()}</p>
+                <p class="question" id="lesson-question">{q.prompt.clone()}</p>
+                <ol class="choices">{choices}</ol>
+                {reveal}
+                <div class="buttons">{prev}{next}<button id="lesson-close" on:click=move |_| close(lab)>"Close lesson"</button></div>
+            </section>
+        })
+    };
+    view! { {body} }
+}
