@@ -19,7 +19,7 @@
 //! | `idle()` | function → bool | nothing queued, armed, computing or left to draw: the page shows the final run of its parameters |
 //! | `shownParam(path)` | function → string or null | the value (JSON text) at a dotted path of the parameters of the run on screen; `null` before a run or for an unknown path |
 //! | `lessons` | string[] | the names of the built-in lessons, in the list's order (`?lesson=NAME&step=N` opens one) |
-//! | `lesson` | object or null | the lesson step on screen: `{ name, step, picked, answer }` (`step` counted from 1; `picked` and `answer` are choice numbers counted from 1, `picked` null until the pick); null without a lesson |
+//! | `lesson` | object or null | the lesson step on screen: `{ name, step, picked, answer, mode, veils, reveal }` (`step` counted from 1; `picked` and `answer` are choice numbers counted from 1, `picked` null until the pick; `mode` is `runs` or `hands-on`; `veils`: the highlighted plots are veiled until the pick; `reveal`: the dotted parameters the pick applies, path to JSON text); null without a lesson |
 //! | `handsOn` | object | the hands-on loop, updated every frame: `{ running, paused, t, x: [x1, x2], fe: [f1, f2], ee_px: [px, py], grabbed, error, frames, workMs }`: `t` the loop's time (s), `x` the end effector (m), `fe` the force on it (N, Fe), `ee_px` the end effector in CSS pixels from the arm canvas's (`canvas[data-live="arm"]`) top left corner, `grabbed` whether a hand pulls, `error` the message that stopped the loop or null, `workMs` the last frames' work (simulation and drawing, ms); `{ running: false }` before the mode is first opened |
 //!
 //! A redraw counts once when its last canvas is drawn: an exact run draws the on-screen canvases
@@ -134,19 +134,43 @@ pub fn install(lab: Lab, idle: impl Fn() -> bool + 'static) {
     set(&w, NAME, &o);
 }
 
-/// The lesson step on screen: lesson `name`, `step` and the choices `picked` and `answer`
-/// (all counted from 1), or none.
-pub fn lesson(at: Option<(&str, usize, Option<usize>, usize)>) {
+/// The lesson step on screen, for [`lesson`].
+pub struct LessonStep<'a> {
+    /// The lesson's name.
+    pub name: &'a str,
+    /// The step, counted from 1.
+    pub step: usize,
+    /// The choice picked, counted from 1.
+    pub picked: Option<usize>,
+    /// The right choice, counted from 1.
+    pub answer: usize,
+    /// `runs` or `hands-on`.
+    pub mode: &'a str,
+    /// Whether the highlighted plots are veiled until the pick.
+    pub veils: bool,
+    /// The reveal's dotted parameters and their values (JSON text).
+    pub reveal: Vec<(&'a str, String)>,
+}
+
+/// Publishes the lesson step on screen (`lesson`), or none.
+pub fn lesson(at: Option<LessonStep<'_>>) {
     let Some(o) = lab_object() else { return };
     let v = match at {
         None => JsValue::NULL,
-        Some((name, step, picked, answer)) => {
-            let l: JsValue = js_sys::Object::new().into();
-            set(&l, "name", &name.into());
-            set(&l, "step", &(step as f64).into());
-            set(&l, "picked", &picked.map_or(JsValue::NULL, |p| (p as f64).into()));
-            set(&l, "answer", &(answer as f64).into());
-            l
+        Some(l) => {
+            let v: JsValue = js_sys::Object::new().into();
+            set(&v, "name", &l.name.into());
+            set(&v, "step", &(l.step as f64).into());
+            set(&v, "picked", &l.picked.map_or(JsValue::NULL, |p| (p as f64).into()));
+            set(&v, "answer", &(l.answer as f64).into());
+            set(&v, "mode", &l.mode.into());
+            set(&v, "veils", &l.veils.into());
+            let reveal: JsValue = js_sys::Object::new().into();
+            for (k, text) in &l.reveal {
+                set(&reveal, k, &JsValue::from_str(text));
+            }
+            set(&v, "reveal", &reveal);
+            v
         }
     };
     set(&o, "lesson", &v);

@@ -36,7 +36,7 @@ pub fn Header() -> impl IntoView {
                 <button id="mode-runs" class="tab" aria-pressed=move || (lab.mode.get() == Mode::Runs).to_string()
                     on:click=move |_| set_mode(lab, live, Mode::Runs)>"5-second runs"</button>
                 <button id="mode-hands-on" class="tab" aria-pressed=move || (lab.mode.get() == Mode::HandsOn).to_string()
-                    on:click=move |_| set_mode(lab, live, Mode::HandsOn)>"✋ Hands-on"</button>
+                    on:click=move |_| set_mode(lab, live, Mode::HandsOn)>"Hands-on"</button>
                 <button id="lessons" class="tab" aria-expanded=move || lab.lessons_open.get().to_string()
                     on:click=move |_| lab.lessons_open.update(|o| *o = !*o)>"Lessons"</button>
                 <button id="presenter" class="tab" aria-pressed=move || lab.present.get().to_string()

@@ -29,12 +29,27 @@ pub fn write_page_keys(lab: Lab) {
 /// Publishes the lesson step in the test contract.
 fn publish(lab: Lab) {
     let at = lab.lesson.get_untracked();
-    let info = at.and_then(|a| {
+    let Some((a, l, s)) = at.and_then(|a| {
         let l = lessons::list().get(a.lesson)?;
-        let s = l.steps.get(a.step)?;
-        Some((l.name.as_str(), a.step + 1, a.picked.map(|p| p + 1), s.question.answer))
-    });
-    telemetry::lesson(info);
+        Some((a, l, l.steps.get(a.step)?))
+    }) else {
+        telemetry::lesson(None);
+        return;
+    };
+    telemetry::lesson(Some(telemetry::LessonStep {
+        name: &l.name,
+        step: a.step + 1,
+        picked: a.picked.map(|p| p + 1),
+        answer: s.question.answer,
+        mode: if s.mode == Mode::HandsOn { "hands-on" } else { "runs" },
+        veils: s.veils(),
+        reveal: s
+            .question
+            .reveal
+            .iter()
+            .map(|(k, v)| (k.as_str(), impedance_core::params::path::value_text(v)))
+            .collect(),
+    }));
 }
 
 /// Switches the mode (the hands-on loop starts with its mode).

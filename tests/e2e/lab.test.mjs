@@ -1,0 +1,411 @@
+// The lab (issue 10): hands-on mode (a drag pulls the end effector, it springs back, a stiffer K
+// yields less, pause and reset, a divergence stops the loop), the anatomy of (47) (switching a
+// term off changes the run and on restores it; the assumptions and impedance panels), every
+// lesson step (it loads, highlights its plot, and its question reveals the answer), and
+// presenter mode (no overflow at 1024x768, the step's controls only). Screenshots of each go to
+// tests/e2e/out/; the hands-on frames' work is written to out/handson-frames.json (a report,
+// never a failure: speed belongs to benchmarks).
+import { test, before, after } from 'node:test';
+import assert from 'node:assert/strict';
+import { writeFileSync } from 'node:fs';
+import path from 'node:path';
+import {
+  launch, openPage, shot, waitIdle, waitExact, setSlider, redrawAfter, snapshot, changed, OUT_DIR, T_RUN,
+} from './helpers.mjs';
+
+let browser;
+before(async () => {
+  browser = await launch();
+});
+after(async () => {
+  await browser?.close();
+});
+
+const SIZES = [
+  [1600, 1000],
+  [1280, 720],
+  [1024, 768],
+  [390, 844],
+];
+
+/** The hands-on loop's published state. */
+const live = (page) => page.evaluate(() => window.__impedanceLab.handsOn);
+
+/** Waits until the loop's time passes `t` (simulated seconds). */
+async function waitLiveTime(page, t) {
+  await page.waitForFunction((x) => window.__impedanceLab.handsOn.t > x, t, { timeout: T_RUN });
+}
+
+/** Opens hands-on mode through its button and waits for the loop to rest at its held point. */
+async function openHandsOn(page) {
+  await page.getByRole('button', { name: /Hands-on/ }).click();
+  await page.waitForFunction(() => window.__impedanceLab.handsOn.running === true, null, { timeout: T_RUN });
+  await waitLiveTime(page, (await live(page)).t + 0.8);
+}
+
+/** The arm canvas's box, CSS px. */
+async function armBox(page) {
+  const b = await page.locator('canvas[data-live="arm"]').boundingBox();
+  assert.ok(b && b.width > 100 && b.height > 100, `the arm canvas is on screen: ${JSON.stringify(b)}`);
+  return b;
+}
+
+/**
+ * Grabs the end effector, moves the pointer `dx` CSS px to the right, holds it for `hold`
+ * simulated seconds and returns { rest, pulled, pointer } (end-effector positions in px) with the
+ * pointer still down; `release()` lets go.
+ */
+async function pull(page, dx, hold, shotName) {
+  const box = await armBox(page);
+  const rest = (await live(page)).ee_px;
+  await page.mouse.move(box.x + rest[0], box.y + rest[1]);
+  await page.mouse.down();
+  await page.mouse.move(box.x + rest[0] + dx, box.y + rest[1], { steps: 8 });
+  await page.waitForFunction(() => window.__impedanceLab.handsOn.grabbed === true, null, { timeout: T_RUN });
+  const t0 = (await live(page)).t;
+  await waitLiveTime(page, t0 + hold);
+  const state = await live(page);
+  if (shotName) await shot(page, shotName);
+  return { rest, pulled: state.ee_px, pointer: [rest[0] + dx, rest[1]], fe: state.fe };
+}
+
+test('hands-on: a drag pulls the end effector toward the pointer and it springs back after the release', { timeout: 3 * T_RUN }, async () => {
+  const { page, context, log } = await openPage(browser, '?scenario=paper-1', { viewport: { width: 1280, height: 800 } });
+  try {
+    await openHandsOn(page);
+    assert.equal(await page.locator('main.plots canvas[data-live]').count(), 5, 'the arm and four scrolling plots');
+    const p = await pull(page, 80, 1.5, 'handson-pull');
+    const moved = p.pulled[0] - p.rest[0];
+    assert.ok(moved > 0.5 * 80, `the end effector follows the pointer (moved ${moved.toFixed(1)} of 80 px)`);
+    assert.ok(moved < 80, `but a spring holds it back (moved ${moved.toFixed(1)} px, pointer 80 px away)`);
+    assert.ok(Math.abs(p.pulled[1] - p.rest[1]) < 0.2 * moved, 'along the pull');
+    assert.ok(p.fe[0] < -1, `the hand's force on the arm shows in Fe: ${p.fe}`);
+    const t1 = (await live(page)).t;
+    await page.mouse.up();
+    await page.waitForFunction(() => window.__impedanceLab.handsOn.grabbed === false, null, { timeout: T_RUN });
+    await waitLiveTime(page, t1 + 2);
+    const back = (await live(page)).ee_px;
+    assert.ok(Math.abs(back[0] - p.rest[0]) < 0.1 * moved, `springs back: ${back[0].toFixed(1)} px against rest ${p.rest[0].toFixed(1)} px`);
+    await shot(page, 'handson-release');
+    // Pause stops the loop's time, reset takes it back to zero.
+    await page.click('#live-pause');
+    await page.waitForFunction(() => window.__impedanceLab.handsOn.running === false, null, { timeout: T_RUN });
+    const paused = (await live(page)).t;
+    await page.waitForTimeout(400);
+    assert.equal((await live(page)).t, paused, 'paused: the time stands still');
+    await page.click('#live-pause');
+    await page.click('#live-reset');
+    await page.waitForFunction((t) => window.__impedanceLab.handsOn.t < t, paused, { timeout: T_RUN });
+    // The speeds: 0.1x runs too.
+    await page.selectOption('#live-speed', '0.1');
+    const slow = (await live(page)).t;
+    await waitLiveTime(page, slow + 0.05);
+    const frames = await page.evaluate(() => window.__impedanceLab.handsOn.workMs);
+    const sorted = [...frames].sort((a, b) => a - b);
+    const q = (f) => sorted[Math.min(sorted.length - 1, Math.floor(f * sorted.length))];
+    writeFileSync(path.join(OUT_DIR, 'handson-frames.json'), JSON.stringify({ count: sorted.length, p50: q(0.5), p95: q(0.95), max: sorted[sorted.length - 1] }, null, 1));
+    console.log(`# hands-on frames (report only): work p50 ${q(0.5).toFixed(1)} ms, p95 ${q(0.95).toFixed(1)} ms, max ${sorted[sorted.length - 1].toFixed(1)} ms over ${sorted.length} frames`);
+    assert.deepEqual(log.pageErrors, [], 'no page error');
+    assert.deepEqual(log.consoleErrors, [], 'no console error');
+  } finally {
+    await context.close();
+  }
+});
+
+test('hands-on: a stiffer K gives a smaller displacement for the same pull, at once on the running loop', { timeout: 3 * T_RUN }, async () => {
+  const { page, context, log } = await openPage(browser, '?scenario=paper-1', { viewport: { width: 1280, height: 800 } });
+  try {
+    await openHandsOn(page);
+    const soft = await pull(page, 80, 1.5);
+    await page.mouse.up();
+    await waitLiveTime(page, (await live(page)).t + 2);
+    const t = (await live(page)).t;
+    await setSlider(page, 'impedance.stiffness', 1000);
+    assert.ok((await live(page)).t >= t, 'the loop carries on: no restart');
+    await waitLiveTime(page, t + 1);
+    const stiff = await pull(page, 80, 1.5, 'handson-stiff');
+    await page.mouse.up();
+    const a = soft.pulled[0] - soft.rest[0];
+    const b = stiff.pulled[0] - stiff.rest[0];
+    assert.ok(b < 0.75 * a, `Kd = 1000 N/m yields ${b.toFixed(1)} px, Kd = 100 N/m ${a.toFixed(1)} px`);
+    assert.ok(b > 0, 'it still yields');
+    assert.deepEqual(log.pageErrors, [], 'no page error');
+  } finally {
+    await context.close();
+  }
+});
+
+test('hands-on: a divergence stops the loop with its message; the tab stays responsive', { timeout: 3 * T_RUN }, async () => {
+  const { page, context, log } = await openPage(browser, '?scenario=paper-3&mode=hands-on', { viewport: { width: 1280, height: 800 } });
+  try {
+    await page.waitForFunction(() => window.__impedanceLab.handsOn.running === true, null, { timeout: T_RUN });
+    await page.check('#live-paper');
+    await page.locator('#sampled-loop').scrollIntoViewIfNeeded();
+    await page.check('#sampled-loop');
+    await page.locator('#p-rate').evaluate((el) => {
+      el.value = '4'; // 250 Hz
+      el.dispatchEvent(new Event('input', { bubbles: true }));
+      el.dispatchEvent(new Event('change', { bubbles: true }));
+    });
+    await page.waitForFunction(() => /^Divergence/.test(window.__impedanceLab.handsOn.error || ''), null, { timeout: T_RUN });
+    const s = await live(page);
+    assert.equal(s.running, false, 'stopped');
+    await page.waitForFunction(() => /Stopped/.test(document.querySelector('#live-status').textContent), null, { timeout: T_RUN });
+    assert.match(await page.textContent('#live-status'), /Divergence/, 'the status says what happened');
+    assert.match(await page.textContent('#rate-verdict'), /unstable/, 'the linear model agrees');
+    await shot(page, 'handson-divergence');
+    // Back to 1 kHz and reset: it runs again.
+    await page.locator('#p-rate').evaluate((el) => {
+      el.value = '2';
+      el.dispatchEvent(new Event('change', { bubbles: true }));
+    });
+    await page.click('#live-reset');
+    await page.waitForFunction(() => window.__impedanceLab.handsOn.running === true && !window.__impedanceLab.handsOn.error, null, { timeout: T_RUN });
+    assert.deepEqual(log.pageErrors, [], 'no page error');
+  } finally {
+    await context.close();
+  }
+});
+
+test('hands-on mode at four sizes: no overflow, the arm on screen', { timeout: 4 * T_RUN }, async () => {
+  for (const [w, h] of SIZES) {
+    const { page, context, log } = await openPage(browser, '?scenario=paper-3', { viewport: { width: w, height: h } });
+    try {
+      await openHandsOn(page);
+      await page.click('#live-demo');
+      await page.waitForFunction(() => window.__impedanceLab.handsOn.grabbed === true, null, { timeout: T_RUN });
+      await waitLiveTime(page, (await live(page)).t + 1);
+      await shot(page, `handson-${w}x${h}`);
+      const o = await overflow(page);
+      assert.deepEqual(o, [], `${w}x${h}: nothing sticks out sideways`);
+      assert.deepEqual(log.pageErrors, [], 'no page error');
+    } finally {
+      await context.close();
+    }
+  }
+});
+
+/** Elements sticking out of the viewport sideways. */
+function overflow(page) {
+  return page.evaluate(() => {
+    const w = document.documentElement.clientWidth;
+    const out = [];
+    if (document.documentElement.scrollWidth > w) out.push(`scrollWidth ${document.documentElement.scrollWidth} > ${w}`);
+    for (const el of document.querySelectorAll('body *')) {
+      const r = el.getBoundingClientRect();
+      if (r.width === 0 || r.height === 0) continue;
+      if (r.right > w + 0.5 || r.left < -0.5) out.push(`${el.tagName.toLowerCase()}#${el.id}.${el.className}: ${r.left.toFixed(0)}..${r.right.toFixed(0)}`);
+    }
+    return out.slice(0, 10);
+  });
+}
+
+test('the anatomy of (47): switching a term off changes the run, on restores its value', { timeout: 4 * T_RUN }, async () => {
+  const { page, context, log } = await openPage(browser, '?scenario=paper-1&controller.gamma=40');
+  try {
+    await waitIdle(page);
+    for (const name of ['terms1', 'terms2']) {
+      const spec = (await page.evaluate(() => window.__impedanceLab.plots)).find((p) => p.name === name);
+      assert.ok(spec && /terms of \(47\)/.test(spec.title), `${name}: titled "terms of (47)"`);
+      assert.deepEqual(spec.series.map((s) => s.column.replace(/\d$/, '')), ['tm', 'tf', 'tg', 'u', 'ur'], `${name}: five terms`);
+    }
+    const shown = (p) => page.evaluate((x) => window.__impedanceLab.shownParam(x), p);
+    const cases = [
+      ['term-u', 'controller.rho', '0.1', '0.0'],
+      ['term-gamma', 'controller.gamma', '40.0', '0.0'],
+      ['term-ur', 'controller.eta', '2.0', '0.0'],
+      ['term-model', 'controller.model_feedforward', 'true', 'false'],
+    ];
+    for (const [id, p, on, off] of cases) {
+      assert.equal(await shown(p), on, `${p} before`);
+      const before = await snapshot(page);
+      await page.locator(`#${id}`).scrollIntoViewIfNeeded();
+      await redrawAfter(page, () => page.uncheck(`#${id}`));
+      await waitIdle(page);
+      assert.equal(await shown(p), off, `${id} off sets ${p}`);
+      const after = await snapshot(page);
+      const diff = changed(before, after);
+      assert.ok(diff.includes('terms1') && diff.includes('error'), `${id} off changes the run: ${diff}`);
+      if (id === 'term-u') await shot(page, 'anatomy-u-off');
+      await redrawAfter(page, () => page.check(`#${id}`));
+      await waitIdle(page);
+      assert.equal(await shown(p), on, `${id} on restores ${p} = ${on}`);
+    }
+    // The assumptions: (38) fails with the paper's model, holds with a perfect one.
+    assert.match(await page.textContent('#assumption-verdict'), /does not hold/);
+    assert.equal(await page.textContent('#param-error'), '2.395');
+    // The impedance panel: free space determines no axis.
+    assert.equal(await page.locator('#impedance tr.undetermined').count(), 2, 'no force: both axes greyed');
+    await page.locator('#assumptions').scrollIntoViewIfNeeded();
+    await shot(page, 'anatomy-panels');
+    assert.deepEqual(log.pageErrors, [], 'no page error');
+  } finally {
+    await context.close();
+  }
+  const perfect = '?scenario=paper-3&estimate.l1=0.38&estimate.l2=0.29&estimate.m1=1.4&estimate.m2=0.8&estimate.g=9.8&wall.stiffness=5000';
+  const p2 = await openPage(browser, perfect);
+  try {
+    await waitIdle(p2.page);
+    assert.match(await p2.page.textContent('#assumption-verdict'), /\(38\) holds/);
+    await p2.page.waitForFunction(() => document.querySelectorAll('#impedance tbody tr').length === 2, null, { timeout: T_RUN });
+    const x = await p2.page.evaluate(() => {
+      const tr = document.querySelector('#impedance tr[data-axis="0"]');
+      return { undetermined: tr.classList.contains('undetermined'), text: tr.textContent };
+    });
+    assert.equal(x.undetermined, false, `a stiff wall determines the x axis: ${x.text}`);
+    assert.match(x.text, /100 \/ 10\d\.\d/, `K achieved near the desired 100 N/m: ${x.text}`);
+    await p2.page.locator('#impedance').scrollIntoViewIfNeeded();
+    await shot(p2.page, 'anatomy-impedance-determined');
+  } finally {
+    await p2.context.close();
+  }
+});
+
+/** Waits for the run of a lesson step to be on screen (the exact run, or the live loop). */
+async function waitStep(page, name, step) {
+  await page.waitForFunction(
+    ([n, s]) => {
+      const l = window.__impedanceLab.lesson;
+      return !!l && l.name === n && l.step === s && !!document.querySelector(`#lesson-card[data-step="${s}"]`);
+    },
+    [name, step],
+    { timeout: T_RUN },
+  );
+  const mode = await page.evaluate(() => window.__impedanceLab.lesson.mode);
+  if (mode === 'hands-on') {
+    await page.waitForFunction(() => window.__impedanceLab.handsOn.running === true, null, { timeout: T_RUN });
+  } else {
+    await waitIdle(page);
+  }
+  return mode;
+}
+
+/** Whether a shown JSON text equals an expected one (numbers compared as numbers). */
+function sameJson(a, b) {
+  const x = JSON.parse(a);
+  const y = JSON.parse(b);
+  return JSON.stringify(x) === JSON.stringify(y) || (Array.isArray(x) && Array.isArray(y) && x.length === y.length && x.every((v, i) => v === y[i]));
+}
+
+test('the lessons: a list of at least six; every step loads, highlights its plot and reveals its answer', { timeout: 40 * T_RUN }, async () => {
+  const { page, context } = await openPage(browser, '', { viewport: { width: 1280, height: 800 } });
+  let names;
+  try {
+    names = await page.evaluate(() => window.__impedanceLab.lessons);
+    assert.ok(names.length >= 6, `six lessons or more: ${names}`);
+    await page.getByRole('button', { name: 'Lessons' }).click();
+    assert.equal(await page.locator('#lesson-list .lesson-open').count(), names.length, 'the list shows every lesson');
+    await shot(page, 'lessons-list');
+    await page.click(`.lesson-open[data-lesson="${names[0]}"]`);
+    await waitStep(page, names[0], 1);
+    assert.match(page.url(), new RegExp(`lesson=${names[0]}&step=1`), 'the URL names the step');
+  } finally {
+    await context.close();
+  }
+  for (const name of names) {
+    for (let step = 1; ; step++) {
+      const { page, context, log } = await openPage(browser, `?lesson=${name}&step=${step}`, { viewport: { width: 1280, height: 800 }, wait: false });
+      try {
+        await page.waitForFunction(() => document.body.dataset.ready === '1', null, { timeout: T_RUN });
+        const mode = await waitStep(page, name, step);
+        const info = await page.evaluate(() => window.__impedanceLab.lesson);
+        // What to look at is highlighted (and veiled until the pick when the run shows the answer).
+        const looks = await page.evaluate(() => [...document.querySelectorAll('.card.highlight')].filter((el) => el.checkVisibility()).map((el) => el.dataset.card));
+        assert.ok(looks.length > 0, `${name} ${step}: a highlighted plot or panel`);
+        const veiled = await page.locator('.card.veiled').count();
+        assert.equal(veiled > 0, info.veils, `${name} ${step}: veiled until the pick: ${info.veils}`);
+        assert.ok((await page.textContent('#lesson-text')).length > 20, 'the step has its text');
+        // The pick: the right answer on odd steps, a wrong one on even steps.
+        const choices = await page.locator('#lesson-card .choice').count();
+        const pickN = step % 2 === 1 ? info.answer : (info.answer % choices) + 1;
+        await page.click(`#lesson-card .choice[data-choice-index="${pickN}"]`);
+        await page.waitForSelector('#lesson-explain', { timeout: T_RUN });
+        const explain = await page.textContent('#lesson-explain');
+        assert.ok(explain.startsWith(pickN === info.answer ? 'Right.' : 'Not quite.'), `${name} ${step}: the verdict: ${explain}`);
+        assert.equal(await page.locator(`#lesson-card .choice.right[data-choice-index="${info.answer}"]`).count(), 1, 'the answer is marked');
+        assert.equal(await page.locator('.card.veiled').count(), 0, 'nothing veiled after the pick');
+        // The run shows it: the reveal's parameters are in the run on screen (or the live loop pulls).
+        const reveal = Object.entries(info.reveal);
+        if (mode === 'runs' && reveal.length > 0) {
+          await page.waitForFunction(
+            (pairs) => window.__impedanceLab.idle() && pairs.every(([p, v]) => {
+              const s = window.__impedanceLab.shownParam(p);
+              return s !== null && JSON.stringify(JSON.parse(s)) === JSON.stringify(JSON.parse(v)) || (s !== null && Number(JSON.parse(s)) === Number(JSON.parse(v)));
+            }) || /Divergence/.test(document.querySelector('#error').textContent),
+            reveal,
+            { timeout: T_RUN },
+          );
+          for (const [p, v] of reveal) {
+            const err = await page.textContent('#error');
+            if (/Divergence/.test(err)) {
+              assert.match(explain, /diverge/i, `${name} ${step}: a divergence the explanation announces`);
+              continue;
+            }
+            const s = await page.evaluate((x) => window.__impedanceLab.shownParam(x), p);
+            assert.ok(sameJson(s, v) || Number(JSON.parse(s)) === Number(JSON.parse(v)), `${name} ${step}: ${p} = ${s}, revealed ${v}`);
+          }
+        }
+        if (mode === 'hands-on') {
+          await page.waitForFunction(() => window.__impedanceLab.handsOn.grabbed === true, null, { timeout: T_RUN });
+          await waitLiveTime(page, (await live(page)).t + 1.5);
+        }
+        await shot(page, `lesson-${name}-${step}`);
+        assert.deepEqual(log.pageErrors, [], 'no page error');
+        const last = !(await page.locator('#lesson-next').count());
+        if (last) break;
+      } finally {
+        await context.close();
+      }
+    }
+  }
+});
+
+test('presenter mode at 1024x768: no overflow, large type, the step\'s controls only', { timeout: 6 * T_RUN }, async () => {
+  for (const [w, h] of SIZES) {
+    const { page, context, log } = await openPage(browser, '?lesson=contact-force&step=1&present=1', { viewport: { width: w, height: h }, wait: false });
+    try {
+      await page.waitForFunction(() => document.body.dataset.ready === '1', null, { timeout: T_RUN });
+      await waitStep(page, 'contact-force', 1);
+      assert.equal(await page.getByRole('button', { name: 'Presenter' }).getAttribute('aria-pressed'), 'true');
+      assert.deepEqual(await overflow(page), [], `${w}x${h}: nothing sticks out sideways`);
+      const font = await page.evaluate(() => parseFloat(getComputedStyle(document.querySelector('#lesson-text')).fontSize));
+      assert.ok(font >= 19, `large type: ${font} px`);
+      const visible = await page.evaluate(() =>
+        [...document.querySelectorAll('aside input[type=range]')].filter((el) => el.checkVisibility()).map((el) => el.dataset.param || el.id),
+      );
+      assert.deepEqual(visible.sort(), ['impedance.stiffness', 'wall.stiffness'], 'only the step\'s controls');
+      if (w === 1024) {
+        // The step and the highlighted plot on one screen, nothing clipped.
+        for (const sel of ['#lesson-text', '#lesson-question', '#lesson-card .choices', '.card.highlight canvas']) {
+          const b = await page.locator(sel).first().boundingBox();
+          assert.ok(b && b.y >= 0 && b.y + b.height <= h + 0.5 && b.x >= 0 && b.x + b.width <= w + 0.5, `${sel} on screen at 1024x768: ${JSON.stringify(b)}`);
+        }
+        const clipped = await page.evaluate(() =>
+          [...document.querySelectorAll('#lesson-card *')].filter((el) => el.scrollWidth > el.clientWidth + 1 && getComputedStyle(el).overflowX !== 'visible').map((el) => el.tagName),
+        );
+        assert.deepEqual(clipped, [], 'no clipped text in the step');
+        await page.click('#lesson-card .choice[data-choice-index="2"]');
+        await page.waitForSelector('#lesson-explain', { timeout: T_RUN });
+        await shot(page, 'presenter-1024x768');
+        const b = await page.locator('#lesson-explain').boundingBox();
+        assert.ok(b.y + b.height <= h + 0.5, `the explanation on screen too: ${JSON.stringify(b)}`);
+      } else {
+        await shot(page, `presenter-${w}x${h}`);
+      }
+      assert.deepEqual(log.pageErrors, [], 'no page error');
+    } finally {
+      await context.close();
+    }
+  }
+  // The Presenter control switches it on a plain page.
+  const { page, context } = await openPage(browser, '?scenario=paper-3', { viewport: { width: 1024, height: 768 } });
+  try {
+    await page.getByRole('button', { name: 'Presenter' }).click();
+    await page.waitForFunction(() => document.querySelector('#app').classList.contains('present'));
+    assert.match(page.url(), /present=1/);
+    assert.deepEqual(await overflow(page), [], 'presenter without a lesson: no overflow');
+    await shot(page, 'presenter-no-lesson-1024x768');
+  } finally {
+    await context.close();
+  }
+});
