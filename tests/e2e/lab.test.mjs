@@ -100,11 +100,17 @@ test('hands-on: a drag pulls the end effector toward the pointer and it springs 
     await page.selectOption('#live-speed', '0.1');
     const slow = (await live(page)).t;
     await waitLiveTime(page, slow + 0.05);
-    const frames = await page.evaluate(() => window.__impedanceLab.handsOn.workMs);
-    const sorted = [...frames].sort((a, b) => a - b);
-    const q = (f) => sorted[Math.min(sorted.length - 1, Math.floor(f * sorted.length))];
-    writeFileSync(path.join(OUT_DIR, 'handson-frames.json'), JSON.stringify({ count: sorted.length, p50: q(0.5), p95: q(0.95), max: sorted[sorted.length - 1] }, null, 1));
-    console.log(`# hands-on frames (report only): work p50 ${q(0.5).toFixed(1)} ms, p95 ${q(0.95).toFixed(1)} ms, max ${sorted[sorted.length - 1].toFixed(1)} ms over ${sorted.length} frames`);
+    // The frames' work and intervals, after the first five (the mode's first layout and canvases).
+    const h = await live(page);
+    const stats = (xs) => {
+      const s = xs.slice(5).sort((a, b) => a - b);
+      const q = (f) => s[Math.min(s.length - 1, Math.floor(f * s.length))];
+      return { count: s.length, p50: q(0.5), p95: q(0.95), max: s[s.length - 1], over33: s.filter((x) => x > 33).length };
+    };
+    const report = { first: h.workMs[0], work: stats(h.workMs), interval: stats(h.intervalMs) };
+    writeFileSync(path.join(OUT_DIR, 'handson-frames.json'), JSON.stringify(report, null, 1));
+    const f = (x) => `${x.toFixed(1)} ms`;
+    console.log(`# hands-on frames (report only): work p50 ${f(report.work.p50)}, p95 ${f(report.work.p95)}, max ${f(report.work.max)} (first frame ${f(report.first)}); interval p50 ${f(report.interval.p50)}, max ${f(report.interval.max)}, ${report.interval.over33} of ${report.interval.count} over 33 ms`);
     assert.deepEqual(log.pageErrors, [], 'no page error');
     assert.deepEqual(log.consoleErrors, [], 'no console error');
   } finally {

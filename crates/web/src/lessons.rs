@@ -78,6 +78,9 @@ pub struct Step {
     /// The controls presenter mode shows: slider paths, switch ids, choice paths.
     #[serde(default)]
     pub controls: Vec<String>,
+    /// Views to pick on plots, plot name to view name (`error = "after"`: from 0.5 s).
+    #[serde(default)]
+    pub views: BTreeMap<String, String>,
     /// The predict-then-reveal question.
     pub question: Question,
 }
@@ -229,6 +232,12 @@ pub fn problems(l: &Lesson, plots: &[&str], controls: &[&str]) -> Vec<String> {
         for name in &s.look {
             if !plots.contains(&name.as_str()) && !PANELS.contains(&name.as_str()) {
                 out.push(format!("{at}: look: no plot or panel `{name}`"));
+            }
+        }
+        for (plot, view) in &s.views {
+            let ok = crate::plot::PlotKind::from_name(plot).is_some_and(|k| k.view_named(view).is_some());
+            if !ok {
+                out.push(format!("{at}: views: plot `{plot}` has no view `{view}`"));
             }
         }
         for c in &s.controls {
@@ -411,6 +420,7 @@ text = "x"
 setup = { "controller.nope" = 1, "controller.gamma" = -1 }
 look = ["nowhere"]
 controls = ["nothing"]
+views = { error = "sideways" }
 [steps.question]
 prompt = "?"
 choices = ["only one"]
@@ -421,7 +431,7 @@ checks = [{ what = "bogus(x1)", min = 1 }, { what = "x1" }]
         )
         .unwrap();
         let p = problems(&bad, &plots(), &["controller.gamma"]);
-        for needle in ["name", "setup", "look", "controls", "choices", "answer", "bogus", "needs min/max"] {
+        for needle in ["name", "setup", "look", "controls", "views", "choices", "answer", "bogus", "needs min/max"] {
             assert!(p.iter().any(|m| m.contains(needle)), "{needle}: {p:#?}");
         }
         assert!(parse("x.toml", "name = 1").unwrap_err().starts_with("lessons/x.toml"));

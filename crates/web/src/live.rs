@@ -62,6 +62,8 @@ struct Inner {
     last_fit: f64,
     /// The last frames' work, ms (simulation and drawing), newest last.
     work_ms: Vec<f64>,
+    /// The last intervals between frames, ms, newest last.
+    interval_ms: Vec<f64>,
 }
 
 /// The hands-on loop's handle (`Copy`; provided through context).
@@ -111,6 +113,7 @@ impl Live {
                 last_status: 0.0,
                 last_fit: 0.0,
                 work_ms: Vec::new(),
+                interval_ms: Vec::new(),
             }),
         }
     }
@@ -224,6 +227,9 @@ impl Live {
         }
         let Some((hand, t, fresh, chart)) = self.inner.try_update_value(|i| {
             let wall = i.last.map_or(0.0, |l| (start - l) / 1e3);
+            if i.frames > 0 {
+                keep_last(&mut i.interval_ms, wall * 1e3);
+            }
             i.last = Some(start);
             i.frames += 1;
             let hand = Self::hand(i, i.driver.as_ref()?.time());
@@ -254,12 +260,7 @@ impl Live {
             self.draw_chart(k);
         }
         let work = now_ms() - start;
-        self.inner.update_value(|i| {
-            i.work_ms.push(work);
-            if i.work_ms.len() > 600 {
-                i.work_ms.drain(..100);
-            }
-        });
+        self.inner.update_value(|i| keep_last(&mut i.work_ms, work));
         self.publish(hand, t);
         let _ = fresh;
         if start - self.inner.with_value(|i| i.last_status) >= STATUS_MS {
@@ -320,6 +321,7 @@ impl Live {
                 error: d.error(),
                 frames: i.frames,
                 work_ms: &i.work_ms,
+                interval_ms: &i.interval_ms,
             });
         });
     }
@@ -461,7 +463,11 @@ impl Live {
                 spring(&ctx, ee, a, z);
                 dot(&ctx, a, 8.0 * z, palette::LIMIT);
                 let f = hand.stiffness * (hand.anchor[0] - now.x[0]).hypot(hand.anchor[1] - now.x[1]);
-                label(&ctx, &format!("hand pulls {f:.1} N"), [a[0] + 12.0, a[1] - 10.0], palette::LIMIT, 15.0 * z);
+                let text = format!("hand pulls {f:.1} N");
+                ctx.set_font(&format!("{:.0}px sans-serif", 15.0 * z));
+                let tw = ctx.measure_text(&text).map_or(120.0, |m| m.width());
+                let x = if a[0] + 12.0 + tw > w - 4.0 { a[0] - 12.0 - tw } else { a[0] + 12.0 };
+                label(&ctx, &text, [x, a[1] - 12.0 * z], palette::LIMIT, 15.0 * z);
             }
             let state = match (d.error(), d.paused) {
                 (Some(_), _) => "stopped".to_string(),
@@ -471,6 +477,14 @@ impl Live {
             label(&ctx, &format!("t = {:.2} s  ({state})", d.time()), [10.0, h - 12.0], palette::INK, 15.0 * z);
             label(&ctx, "● Xd held   ● X~d   ● end effector: drag it", [10.0, 20.0 * z], palette::GREY, 13.0 * z);
         });
+    }
+}
+
+/// Appends a frame's figure, keeping the last 600.
+fn keep_last(v: &mut Vec<f64>, x: f64) {
+    v.push(x);
+    if v.len() > 600 {
+        v.drain(..100);
     }
 }
 

@@ -20,7 +20,7 @@
 //! | `shownParam(path)` | function → string or null | the value (JSON text) at a dotted path of the parameters of the run on screen; `null` before a run or for an unknown path |
 //! | `lessons` | string[] | the names of the built-in lessons, in the list's order (`?lesson=NAME&step=N` opens one) |
 //! | `lesson` | object or null | the lesson step on screen: `{ name, step, picked, answer, mode, veils, reveal }` (`step` counted from 1; `picked` and `answer` are choice numbers counted from 1, `picked` null until the pick; `mode` is `runs` or `hands-on`; `veils`: the highlighted plots are veiled until the pick; `reveal`: the dotted parameters the pick applies, path to JSON text); null without a lesson |
-//! | `handsOn` | object | the hands-on loop, updated every frame: `{ running, paused, t, x: [x1, x2], fe: [f1, f2], ee_px: [px, py], grabbed, error, frames, workMs }`: `t` the loop's time (s), `x` the end effector (m), `fe` the force on it (N, Fe), `ee_px` the end effector in CSS pixels from the arm canvas's (`canvas[data-live="arm"]`) top left corner, `grabbed` whether a hand pulls, `error` the message that stopped the loop or null, `workMs` the last frames' work (simulation and drawing, ms); `{ running: false }` before the mode is first opened |
+//! | `handsOn` | object | the hands-on loop, updated every frame: `{ running, paused, t, x: [x1, x2], fe: [f1, f2], ee_px: [px, py], grabbed, error, frames, workMs }`: `t` the loop's time (s), `x` the end effector (m), `fe` the force on it (N, Fe), `ee_px` the end effector in CSS pixels from the arm canvas's (`canvas[data-live="arm"]`) top left corner, `grabbed` whether a hand pulls, `error` the message that stopped the loop or null, `frames` the frames so far, `workMs` the last frames' work (simulation and drawing, ms, up to 600), `intervalMs` the last intervals between frames (ms); `{ running: false }` before the mode is first opened |
 //!
 //! A redraw counts once when its last canvas is drawn: an exact run draws the on-screen canvases
 //! at once and the others one per task; pinning and unpinning redraw every canvas.
@@ -198,6 +198,8 @@ pub struct HandsOn<'a> {
     pub frames: u64,
     /// The last frames' work, ms.
     pub work_ms: &'a [f64],
+    /// The last intervals between frames, ms.
+    pub interval_ms: &'a [f64],
 }
 
 fn pair(v: [f64; 2]) -> JsValue {
@@ -222,6 +224,8 @@ pub fn hands_on(h: &HandsOn<'_>) {
     set(&l, "frames", &(h.frames as f64).into());
     let work: js_sys::Array = h.work_ms.iter().map(|&m| JsValue::from_f64(m)).collect();
     set(&l, "workMs", &work);
+    let gaps: js_sys::Array = h.interval_ms.iter().map(|&m| JsValue::from_f64(m)).collect();
+    set(&l, "intervalMs", &gaps);
 }
 
 /// The first run (or its error) is on screen.

@@ -41,7 +41,7 @@ fn LiveArm() -> impl IntoView {
                 on:pointercancel=move |ev| live.release(&ev)
                 on:lostpointercapture=move |ev| live.release(&ev)></canvas>
             <div class="player live-tools">
-                <button id="live-pause" on:click=move |_| live.toggle_pause()>{paused_text}</button>
+                <button id="live-pause" disabled=stopped on:click=move |_| live.toggle_pause()>{paused_text}</button>
                 <button id="live-reset" title="Start again from rest at t = 0" on:click=move |_| live.reset()>"⟲ Reset"</button>
                 <label for="live-speed">"speed"</label>
                 <select id="live-speed" on:change=move |ev| {
@@ -94,7 +94,7 @@ fn LiveCard(kind: PlotKind) -> impl IntoView {
     view! {
         <section class="card plot-card" data-card=name class:highlight=move || lab.looking(name)>
             <canvas data-live=name aria-label=format!("live plot {name}: {}", kind.live_title())></canvas>
-            <div class="plot-foot"><p class="hint">"The last 5 s of the live loop."</p><div class="tools">{chooser}</div></div>
+            <div class="plot-foot"><p class="hint">{kind.live_hint()}</p><div class="tools">{chooser}</div></div>
         </section>
     }
 }

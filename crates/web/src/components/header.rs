@@ -26,26 +26,28 @@ pub fn Header() -> impl IntoView {
     view! {
         <header class="top">
             <div class="brand">
-                <h1>"Impedance Lab"</h1>
+                <div class="title-row">
+                    <h1>"Impedance Lab"</h1>
+                <nav class="modes" aria-label="mode">
+                    <button id="mode-runs" class="tab" aria-pressed=move || (lab.mode.get() == Mode::Runs).to_string()
+                        on:click=move |_| set_mode(lab, live, Mode::Runs)>"5-second runs"</button>
+                    <button id="mode-hands-on" class="tab" aria-pressed=move || (lab.mode.get() == Mode::HandsOn).to_string()
+                        on:click=move |_| set_mode(lab, live, Mode::HandsOn)>"Hands-on"</button>
+                    <button id="lessons" class="tab" aria-expanded=move || lab.lessons_open.get().to_string()
+                        on:click=move |_| lab.lessons_open.update(|o| *o = !*o)>"Lessons"</button>
+                    <button id="presenter" class="tab" aria-pressed=move || lab.present.get().to_string()
+                        on:click=move |_| {
+                            lab.present.update(|p| *p = !*p);
+                            write_page_keys(lab);
+                            render.redraw(Reason::View, Scope::All, None);
+                        }>"Presenter"</button>
+                </nav>
+                </div>
                 <p class="lede">
                     "A two-link arm under the robust (47) and adaptive robust (57) impedance controllers. "
                     "Move a slider: a quick preview (1 ms step) while you drag, the exact run when you let go."
                 </p>
             </div>
-            <nav class="modes" aria-label="mode">
-                <button id="mode-runs" class="tab" aria-pressed=move || (lab.mode.get() == Mode::Runs).to_string()
-                    on:click=move |_| set_mode(lab, live, Mode::Runs)>"5-second runs"</button>
-                <button id="mode-hands-on" class="tab" aria-pressed=move || (lab.mode.get() == Mode::HandsOn).to_string()
-                    on:click=move |_| set_mode(lab, live, Mode::HandsOn)>"Hands-on"</button>
-                <button id="lessons" class="tab" aria-expanded=move || lab.lessons_open.get().to_string()
-                    on:click=move |_| lab.lessons_open.update(|o| *o = !*o)>"Lessons"</button>
-                <button id="presenter" class="tab" aria-pressed=move || lab.present.get().to_string()
-                    on:click=move |_| {
-                        lab.present.update(|p| *p = !*p);
-                        write_page_keys(lab);
-                        render.redraw(Reason::View, Scope::All, None);
-                    }>"Presenter"</button>
-            </nav>
             <div class="status" aria-live="polite">
                 <span>"simulation "<b id="sim-ms">{move || format!("{:.1}", lab.timings.get().sim_ms)}</b>" ms"</span>
                 <span>"redraw "<b id="draw-ms">{move || format!("{:.1}", lab.timings.get().draw_ms)}</b>" ms"</span>

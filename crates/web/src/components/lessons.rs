@@ -7,6 +7,7 @@ use leptos::prelude::*;
 use crate::browser::{now_ms, replace_query, search};
 use crate::lessons::{self, Mode};
 use crate::live::{use_live, Live};
+use crate::plot::PlotKind;
 use crate::query;
 use crate::runner::{use_runner, Runner};
 use crate::state::{use_lab, Lab, LessonAt};
@@ -71,6 +72,11 @@ pub fn open(lab: Lab, runner: Runner, live: Live, lesson: usize, step: usize) {
     };
     lab.lessons_open.set(false);
     lab.lesson.set(Some(LessonAt { lesson, step, picked: None }));
+    for (plot, view) in &s.views {
+        if let Some((k, v)) = PlotKind::from_name(plot).and_then(|k| Some((k, k.view_named(view)?))) {
+            lab.views.update(|vs| vs.set(k, v));
+        }
+    }
     match s.params() {
         Ok(p) => runner.edit(p, now_ms(), true),
         Err(e) => lab.say(format!("Lesson setup: {e}")),
@@ -82,6 +88,29 @@ pub fn open(lab: Lab, runner: Runner, live: Live, lesson: usize, step: usize) {
         set_mode(lab, live, Mode::Runs);
     }
     publish(lab);
+    show_highlight();
+}
+
+/// Scrolls the first highlighted plot of the step into view in its pane (side by side with the
+/// controls only: on a phone the student reads the step first).
+fn show_highlight() {
+    let wide = web_sys::window()
+        .and_then(|w| w.inner_width().ok())
+        .and_then(|v| v.as_f64())
+        .is_some_and(|w| w >= 1000.0);
+    if wide {
+        set_timeout(
+            || {
+                let card = web_sys::window()
+                    .and_then(|w| w.document())
+                    .and_then(|d| d.query_selector(".plots > div:not([hidden]) > .card.highlight, .plots > .card.highlight").ok().flatten());
+                if let Some(c) = card {
+                    c.scroll_into_view_with_bool(true);
+                }
+            },
+            std::time::Duration::ZERO,
+        );
+    }
 }
 
 /// Opens a lesson step by the URL's `lesson` name and `step` (counted from 1); a bad name or
@@ -203,7 +232,16 @@ pub fn LessonCard() -> impl IntoView {
         let reveal = match at.picked {
             Some(p) => {
                 let verdict = if p == answer { "Right." } else { "Not quite." };
-                view! { <p class="explain" id="lesson-explain"><b>{verdict}</b>" "{q.explain.clone()}</p> }.into_any()
+                let applied = (!q.reveal.is_empty()).then(|| {
+                    let list = q
+                        .reveal
+                        .iter()
+                        .map(|(k, v)| format!("{k} = {}", impedance_core::params::path::value_text(v)))
+                        .collect::<Vec<_>>()
+                        .join(", ");
+                    view! { <p class="hint applied">"Now running with "{list}"."</p> }
+                });
+                view! { <p class="explain" id="lesson-explain"><b>{verdict}</b>" "{q.explain.clone()}</p> {applied} }.into_any()
             }
             None => view! { <p class="explain hint">{hint}</p> }.into_any(),
         };

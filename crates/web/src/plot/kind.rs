@@ -382,9 +382,25 @@ impl PlotKind {
     /// hand pulls any way).
     pub fn live_series(self) -> &'static [Series] {
         const FORCE: &[Series] = &[col(Column::Fe1, "Fe1 (x)"), col(Column::Fe2, "Fe2 (y)")];
+        // X1 last: it lies on X~d1 when tracking is good, and is what the hand moves.
+        const X1: &[Series] = &[
+            col(Column::Xd1, "Xd1 held"),
+            col(Column::Xt1, "X~d1 modified (15)"),
+            col(Column::X1, "X1 measured"),
+        ];
         match self {
             PlotKind::Force => FORCE,
+            PlotKind::X1 => X1,
             _ => self.series(),
+        }
+    }
+
+    /// The text under the hands-on mode's scrolling plot.
+    pub fn live_hint(self) -> &'static str {
+        match self {
+            PlotKind::Force => "Fe is the force the arm exerts (MODEL.md §14): pull it to the right and Fe1 goes negative.",
+            PlotKind::X1 => "The last 5 s: X1 follows X~d1 = Xd1 − y, and the filter (14) moves X~d1 as you pull.",
+            _ => "The last 5 s of the live loop: watch which term answers your pull.",
         }
     }
 
