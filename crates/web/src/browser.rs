@@ -30,6 +30,7 @@ pub fn search() -> String {
 /// Replaces the address bar's query (no new history entry).
 pub fn replace_query(query: &str) {
     if let Some(h) = web_sys::window().and_then(|w| w.history().ok()) {
-        let _ = h.replace_state_with_url(&wasm_bindgen::JsValue::NULL, "", Some(&format!("?{query}")));
+        let _ =
+            h.replace_state_with_url(&wasm_bindgen::JsValue::NULL, "", Some(&format!("?{query}")));
     }
 }

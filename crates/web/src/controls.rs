@@ -156,9 +156,18 @@ pub fn control_names() -> Vec<String> {
     out.push("torque-limit-enabled".into());
     out.push(crate::switches::sampled_loop().id.into());
     for t in crate::switches::Term::ALL {
-        out.push(t.switch(impedance_core::params::ControllerKind::Robust).id.into());
+        out.push(
+            t.switch(impedance_core::params::ControllerKind::Robust)
+                .id
+                .into(),
+        );
     }
-    for c in ["scenario", "controller.kind", "controller.force_map", "controller.regressor"] {
+    for c in [
+        "scenario",
+        "controller.kind",
+        "controller.force_map",
+        "controller.regressor",
+    ] {
         out.push(c.into());
     }
     out

@@ -265,7 +265,10 @@ impl View {
     pub fn fit(points: &[[f64; 2]], pad: f64, w: f64, h: f64) -> View {
         let mut lo = [f64::INFINITY; 2];
         let mut hi = [f64::NEG_INFINITY; 2];
-        for p in points.iter().filter(|p| p[0].is_finite() && p[1].is_finite()) {
+        for p in points
+            .iter()
+            .filter(|p| p[0].is_finite() && p[1].is_finite())
+        {
             for i in 0..2 {
                 lo[i] = lo[i].min(p[i] - pad);
                 hi[i] = hi[i].max(p[i] + pad);
@@ -368,7 +371,10 @@ mod tests {
             (pulled - 0.05 * 500.0 / 600.0).abs() < 0.004,
             "displacement {pulled}"
         );
-        assert!(d.last().unwrap().fe[0] < 0.0, "the arm is pulled towards +x");
+        assert!(
+            d.last().unwrap().fe[0] < 0.0,
+            "the arm is pulled towards +x"
+        );
         run(&mut d, 2.0, None);
         let back = d.last().unwrap().x[0] - rest[0];
         assert!(back.abs() < 0.002, "springs back: {back}");
@@ -434,10 +440,16 @@ mod tests {
         let up = v.to_px([0.0, 0.1]);
         assert!(up[1] < base[1], "y up");
         let right = v.to_px([0.1, 0.0]);
-        assert!(((right[0] - base[0]) - (base[1] - up[1])).abs() < 1e-9, "square");
+        assert!(
+            ((right[0] - base[0]) - (base[1] - up[1])).abs() < 1e-9,
+            "square"
+        );
         for p in [[-0.02, -0.02], [0.32, 0.62]] {
             let q = v.to_px(p);
-            assert!(q[0] >= 0.0 && q[0] <= 600.0 && q[1] >= 0.0 && q[1] <= 500.0, "{p:?} at {q:?}");
+            assert!(
+                q[0] >= 0.0 && q[0] <= 600.0 && q[1] >= 0.0 && q[1] <= 500.0,
+                "{p:?} at {q:?}"
+            );
         }
     }
 }

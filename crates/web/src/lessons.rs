@@ -18,12 +18,30 @@ use serde_json::Value;
 
 /// Every lesson file, in the order of the list: `(file name, text)`.
 pub const FILES: &[(&str, &str)] = &[
-    ("free-space.toml", include_str!("../../../lessons/free-space.toml")),
-    ("robust-terms.toml", include_str!("../../../lessons/robust-terms.toml")),
-    ("adaptive-eta.toml", include_str!("../../../lessons/adaptive-eta.toml")),
-    ("contact-force.toml", include_str!("../../../lessons/contact-force.toml")),
-    ("feel-impedance.toml", include_str!("../../../lessons/feel-impedance.toml")),
-    ("real-robot.toml", include_str!("../../../lessons/real-robot.toml")),
+    (
+        "free-space.toml",
+        include_str!("../../../lessons/free-space.toml"),
+    ),
+    (
+        "robust-terms.toml",
+        include_str!("../../../lessons/robust-terms.toml"),
+    ),
+    (
+        "adaptive-eta.toml",
+        include_str!("../../../lessons/adaptive-eta.toml"),
+    ),
+    (
+        "contact-force.toml",
+        include_str!("../../../lessons/contact-force.toml"),
+    ),
+    (
+        "feel-impedance.toml",
+        include_str!("../../../lessons/feel-impedance.toml"),
+    ),
+    (
+        "real-robot.toml",
+        include_str!("../../../lessons/real-robot.toml"),
+    ),
 ];
 
 /// The panels a step may highlight besides the plots (their `data-card` names).
@@ -160,7 +178,10 @@ pub fn parse(file: &str, text: &str) -> Result<Lesson, String> {
 }
 
 /// The parameters of dotted `pairs` over the preset of their scenario, then `more` over them.
-fn build(pairs: &BTreeMap<String, Value>, more: &BTreeMap<String, Value>) -> Result<Params, ParamError> {
+fn build(
+    pairs: &BTreeMap<String, Value>,
+    more: &BTreeMap<String, Value>,
+) -> Result<Params, ParamError> {
     let mut b = ParamsBuilder::new();
     for (k, v) in pairs.iter().filter(|(k, _)| *k == "scenario") {
         b.set_value(k, v.clone())?;
@@ -199,12 +220,14 @@ impl Step {
 pub fn problems(l: &Lesson, plots: &[&str], controls: &[&str]) -> Vec<String> {
     let mut out = Vec::new();
     let ok_name = !l.name.is_empty()
-        && l
-            .name
+        && l.name
             .chars()
             .all(|c| c.is_ascii_lowercase() || c.is_ascii_digit() || c == '-');
     if !ok_name {
-        out.push(format!("name `{}`: lower case, digits and dashes only", l.name));
+        out.push(format!(
+            "name `{}`: lower case, digits and dashes only",
+            l.name
+        ));
     }
     if l.title.trim().is_empty() || l.summary.trim().is_empty() {
         out.push("a title and a summary".into());
@@ -215,7 +238,10 @@ pub fn problems(l: &Lesson, plots: &[&str], controls: &[&str]) -> Vec<String> {
     for (i, s) in l.steps.iter().enumerate() {
         let at = format!("step {}", i + 1);
         if s.text.chars().count() > MAX_TEXT {
-            out.push(format!("{at}: text of {} characters (at most {MAX_TEXT})", s.text.chars().count()));
+            out.push(format!(
+                "{at}: text of {} characters (at most {MAX_TEXT})",
+                s.text.chars().count()
+            ));
         }
         if s.title.trim().is_empty() || s.text.trim().is_empty() {
             out.push(format!("{at}: a title and a text"));
@@ -235,7 +261,8 @@ pub fn problems(l: &Lesson, plots: &[&str], controls: &[&str]) -> Vec<String> {
             }
         }
         for (plot, view) in &s.views {
-            let ok = crate::plot::PlotKind::from_name(plot).is_some_and(|k| k.view_named(view).is_some());
+            let ok = crate::plot::PlotKind::from_name(plot)
+                .is_some_and(|k| k.view_named(view).is_some());
             if !ok {
                 out.push(format!("{at}: views: plot `{plot}` has no view `{view}`"));
             }
@@ -250,7 +277,10 @@ pub fn problems(l: &Lesson, plots: &[&str], controls: &[&str]) -> Vec<String> {
             out.push(format!("{at}: {} choices (two to five)", q.choices.len()));
         }
         if q.answer == 0 || q.answer > q.choices.len() {
-            out.push(format!("{at}: answer {} is not one of the choices (counted from 1)", q.answer));
+            out.push(format!(
+                "{at}: answer {} is not one of the choices (counted from 1)",
+                q.answer
+            ));
         }
         if q.prompt.trim().is_empty() || q.explain.trim().is_empty() {
             out.push(format!("{at}: a prompt and an explanation"));
@@ -266,10 +296,16 @@ pub fn problems(l: &Lesson, plots: &[&str], controls: &[&str]) -> Vec<String> {
             let ratio = c.ratio_min.is_some() || c.ratio_max.is_some();
             let fails = c.what == "fails";
             if fails != c.equals.is_some() || (!fails && !bounds && !ratio) {
-                out.push(format!("{at}: check `{}`: needs min/max, a ratio, or `fails` with `equals`", c.what));
+                out.push(format!(
+                    "{at}: check `{}`: needs min/max, a ratio, or `fails` with `equals`",
+                    c.what
+                ));
             }
             if !matches!(c.run.as_deref(), None | Some("after") | Some("before")) {
-                out.push(format!("{at}: check `{}`: run is `after` or `before`", c.what));
+                out.push(format!(
+                    "{at}: check `{}`: run is `after` or `before`",
+                    c.what
+                ));
             }
             if ratio && q.reveal.is_empty() {
                 out.push(format!("{at}: check `{}`: a ratio needs a reveal", c.what));
@@ -314,7 +350,11 @@ impl Expr {
             return Ok(Expr::Radius);
         }
         let Some((head, rest)) = s.split_once('(') else {
-            return if s.chars().all(|c| c.is_ascii_alphanumeric() || "_[].".contains(c)) && !s.is_empty() {
+            return if s
+                .chars()
+                .all(|c| c.is_ascii_alphanumeric() || "_[].".contains(c))
+                && !s.is_empty()
+            {
                 Ok(Expr::Metric(s.to_string()))
             } else {
                 Err("not a metric name".into())
@@ -327,7 +367,10 @@ impl Expr {
             .map(str::trim)
             .collect();
         let num = |i: usize, default: f64| -> Result<f64, String> {
-            args.get(i).map_or(Ok(default), |a| a.parse::<f64>().map_err(|_| format!("`{a}` is not a number")))
+            args.get(i).map_or(Ok(default), |a| {
+                a.parse::<f64>()
+                    .map_err(|_| format!("`{a}` is not a number"))
+            })
         };
         match head {
             "pull_mm" => Ok(Expr::Pull(num(0, f64::NAN)?)),
@@ -431,16 +474,31 @@ checks = [{ what = "bogus(x1)", min = 1 }, { what = "x1" }]
         )
         .unwrap();
         let p = problems(&bad, &plots(), &["controller.gamma"]);
-        for needle in ["name", "setup", "look", "controls", "views", "choices", "answer", "bogus", "needs min/max"] {
+        for needle in [
+            "name",
+            "setup",
+            "look",
+            "controls",
+            "views",
+            "choices",
+            "answer",
+            "bogus",
+            "needs min/max",
+        ] {
             assert!(p.iter().any(|m| m.contains(needle)), "{needle}: {p:#?}");
         }
-        assert!(parse("x.toml", "name = 1").unwrap_err().starts_with("lessons/x.toml"));
+        assert!(parse("x.toml", "name = 1")
+            .unwrap_err()
+            .starts_with("lessons/x.toml"));
     }
 
     #[test]
     fn expressions_parse() {
         assert_eq!(Expr::parse("fails"), Ok(Expr::Fails));
-        assert_eq!(Expr::parse("max_error_mm[0]"), Ok(Expr::Metric("max_error_mm[0]".into())));
+        assert_eq!(
+            Expr::parse("max_error_mm[0]"),
+            Ok(Expr::Metric("max_error_mm[0]".into()))
+        );
         assert!(matches!(Expr::parse("rms(tm1, 0.2)"), Ok(Expr::Stat { from, .. }) if from == 0.2));
         assert_eq!(Expr::parse("pull_mm(0.05)"), Ok(Expr::Pull(0.05)));
         assert!(Expr::parse("max(nope)").is_err());
@@ -488,7 +546,9 @@ checks = [{ what = "bogus(x1)", min = 1 }, { what = "x1" }]
     fn value(e: &Expr, p: &Params, o: &Outcome) -> Result<f64, String> {
         match e {
             Expr::Pull(dx) => pull_mm(p, *dx),
-            Expr::Radius => impedance_core::sampling::predicted_radius(p).ok_or("no sampled loop".into()),
+            Expr::Radius => {
+                impedance_core::sampling::predicted_radius(p).ok_or("no sampled loop".into())
+            }
             Expr::Fails => Err("not a number".into()),
             Expr::Metric(path) => {
                 let (_, m) = o.as_ref().map_err(Clone::clone)?;
@@ -497,7 +557,12 @@ checks = [{ what = "bogus(x1)", min = 1 }, { what = "x1" }]
                     .and_then(Value::as_f64)
                     .ok_or(format!("no number at {path}"))
             }
-            Expr::Stat { stat, column, from, to } => {
+            Expr::Stat {
+                stat,
+                column,
+                from,
+                to,
+            } => {
                 let (r, _) = o.as_ref().map_err(Clone::clone)?;
                 let v: Vec<f64> = r
                     .samples
@@ -528,7 +593,11 @@ checks = [{ what = "bogus(x1)", min = 1 }, { what = "x1" }]
                 let before_p = s.params().unwrap();
                 let after_p = s.revealed().unwrap();
                 let before = outcome(&before_p);
-                let after = if after_p == before_p { before.clone() } else { outcome(&after_p) };
+                let after = if after_p == before_p {
+                    before.clone()
+                } else {
+                    outcome(&after_p)
+                };
                 for c in &s.question.checks {
                     let at = format!("{} step {}: `{}`", l.name, i + 1, c.what);
                     let e = Expr::parse(&c.what).unwrap();
@@ -540,7 +609,10 @@ checks = [{ what = "bogus(x1)", min = 1 }, { what = "x1" }]
                         let want = c.equals.clone().unwrap_or_default();
                         match o {
                             Err(msg) if msg.starts_with(&want) => {}
-                            other => failures.push(format!("{at}: expected `{want}`, got {:?}", other.as_ref().map(|_| "a good run"))),
+                            other => failures.push(format!(
+                                "{at}: expected `{want}`, got {:?}",
+                                other.as_ref().map(|_| "a good run")
+                            )),
                         }
                         continue;
                     }
@@ -560,8 +632,13 @@ checks = [{ what = "bogus(x1)", min = 1 }, { what = "x1" }]
                             Ok(b) => {
                                 let r = v / b;
                                 println!("{at} ratio = {r}");
-                                if c.ratio_min.is_some_and(|m| r < m) || c.ratio_max.is_some_and(|m| r > m) {
-                                    failures.push(format!("{at}: ratio {r} ({v} / {b}) not within {:?}..{:?}", c.ratio_min, c.ratio_max));
+                                if c.ratio_min.is_some_and(|m| r < m)
+                                    || c.ratio_max.is_some_and(|m| r > m)
+                                {
+                                    failures.push(format!(
+                                        "{at}: ratio {r} ({v} / {b}) not within {:?}..{:?}",
+                                        c.ratio_min, c.ratio_max
+                                    ));
                                 }
                             }
                             Err(m) => failures.push(format!("{at}: before: {m}")),

@@ -225,34 +225,37 @@ impl Live {
             self.inner.update_value(|i| i.last = None);
             return;
         }
-        let Some((hand, t, fresh, chart)) = self.inner.try_update_value(|i| {
-            let wall = i.last.map_or(0.0, |l| (start - l) / 1e3);
-            if i.frames > 0 {
-                keep_last(&mut i.interval_ms, wall * 1e3);
-            }
-            i.last = Some(start);
-            i.frames += 1;
-            let hand = Self::hand(i, i.driver.as_ref()?.time());
-            let d = i.driver.as_mut()?;
-            // The sliders act at once on the running loop.
-            let changed = self.lab.params.with_untracked(|p| p != d.params());
-            if changed {
-                let p = self.lab.params.get_untracked();
-                d.set_params(&p);
-            }
-            let f = d.frame(wall, hand);
-            let t = d.time();
-            if i.demo.is_some_and(|demo| t >= demo.until) {
-                i.demo = None;
-            }
-            let chart = (f.samples > 0).then(|| {
-                let k = PlotKind::LIVE[i.next_chart % PlotKind::LIVE.len()];
-                i.next_chart += 1;
-                k
-            });
-            Some((hand, t, f.samples > 0, chart))
-        })
-        .flatten() else {
+        let Some((hand, t, fresh, chart)) = self
+            .inner
+            .try_update_value(|i| {
+                let wall = i.last.map_or(0.0, |l| (start - l) / 1e3);
+                if i.frames > 0 {
+                    keep_last(&mut i.interval_ms, wall * 1e3);
+                }
+                i.last = Some(start);
+                i.frames += 1;
+                let hand = Self::hand(i, i.driver.as_ref()?.time());
+                let d = i.driver.as_mut()?;
+                // The sliders act at once on the running loop.
+                let changed = self.lab.params.with_untracked(|p| p != d.params());
+                if changed {
+                    let p = self.lab.params.get_untracked();
+                    d.set_params(&p);
+                }
+                let f = d.frame(wall, hand);
+                let t = d.time();
+                if i.demo.is_some_and(|demo| t >= demo.until) {
+                    i.demo = None;
+                }
+                let chart = (f.samples > 0).then(|| {
+                    let k = PlotKind::LIVE[i.next_chart % PlotKind::LIVE.len()];
+                    i.next_chart += 1;
+                    k
+                });
+                Some((hand, t, f.samples > 0, chart))
+            })
+            .flatten()
+        else {
             return;
         };
         self.draw_arm(hand);
@@ -342,7 +345,10 @@ impl Live {
             })
         });
         if matches!(grabbed, Some(Some(()))) {
-            if let Some(t) = ev.target().and_then(|t| t.dyn_into::<web_sys::Element>().ok()) {
+            if let Some(t) = ev
+                .target()
+                .and_then(|t| t.dyn_into::<web_sys::Element>().ok())
+            {
                 let _ = t.set_pointer_capture(ev.pointer_id());
             }
             ev.prevent_default();
@@ -416,14 +422,14 @@ impl Live {
             let Some(d) = i.driver.as_ref() else { return };
             let p = d.live();
             let rest = d.start.map_or([0.0, 0.0], |s| s.x);
-            let elbow = |s: &Sample| {
-                [
-                    p.plant.l1 * s.q[0].cos(),
-                    p.plant.l1 * s.q[0].sin(),
-                ]
-            };
+            let elbow = |s: &Sample| [p.plant.l1 * s.q[0].cos(), p.plant.l1 * s.q[0].sin()];
             let hold = p.trajectory.center;
-            let mut pts = vec![[0.0, 0.0], rest, [hold[0] - 0.12, hold[1] - 0.1], [hold[0] + 0.12, hold[1] + 0.1]];
+            let mut pts = vec![
+                [0.0, 0.0],
+                rest,
+                [hold[0] - 0.12, hold[1] - 0.1],
+                [hold[0] + 0.12, hold[1] + 0.1],
+            ];
             if let Some(s) = d.start {
                 pts.push(elbow(&s));
             }
@@ -438,12 +444,24 @@ impl Live {
                 ctx.set_fill_style_str(&rgba(palette::LIMIT, 0.08));
                 ctx.fill_rect(x, 0.0, w - x, h);
                 line(&ctx, &[[x, 0.0], [x, h]], palette::LIMIT, 3.0 * z);
-                label(&ctx, &format!("wall x_w = {} m", p.wall.position), [x + 6.0, 20.0 * z], palette::LIMIT, 14.0 * z);
+                label(
+                    &ctx,
+                    &format!("wall x_w = {} m", p.wall.position),
+                    [x + 6.0, 20.0 * z],
+                    palette::LIMIT,
+                    14.0 * z,
+                );
             }
             // The path of the last two seconds.
             let t0 = d.time() - 2.0;
             let first = d.ring.first_at_or_after(t0);
-            let path: Vec<[f64; 2]> = d.ring.iter().skip(first).step_by(5).map(|s| view.to_px(s.x)).collect();
+            let path: Vec<[f64; 2]> = d
+                .ring
+                .iter()
+                .skip(first)
+                .step_by(5)
+                .map(|s| view.to_px(s.x))
+                .collect();
             line(&ctx, &path, palette::MEASURED, 1.5 * z);
             let Some(now) = d.last() else { return };
             // The desired (held) point and the modified one.
@@ -462,11 +480,16 @@ impl Live {
                 let a = view.to_px(hand.anchor);
                 spring(&ctx, ee, a, z);
                 dot(&ctx, a, 8.0 * z, palette::LIMIT);
-                let f = hand.stiffness * (hand.anchor[0] - now.x[0]).hypot(hand.anchor[1] - now.x[1]);
+                let f =
+                    hand.stiffness * (hand.anchor[0] - now.x[0]).hypot(hand.anchor[1] - now.x[1]);
                 let text = format!("hand pulls {f:.1} N");
                 ctx.set_font(&format!("{:.0}px sans-serif", 15.0 * z));
                 let tw = ctx.measure_text(&text).map_or(120.0, |m| m.width());
-                let x = if a[0] + 12.0 + tw > w - 4.0 { a[0] - 12.0 - tw } else { a[0] + 12.0 };
+                let x = if a[0] + 12.0 + tw > w - 4.0 {
+                    a[0] - 12.0 - tw
+                } else {
+                    a[0] + 12.0
+                };
                 label(&ctx, &text, [x, a[1] - 12.0 * z], palette::LIMIT, 15.0 * z);
             }
             let state = match (d.error(), d.paused) {
@@ -474,8 +497,20 @@ impl Live {
                 (None, true) => "paused".to_string(),
                 _ => format!("{}×", d.speed),
             };
-            label(&ctx, &format!("t = {:.2} s  ({state})", d.time()), [10.0, h - 12.0], palette::INK, 15.0 * z);
-            label(&ctx, "● Xd held   ● X~d   ● end effector: drag it", [10.0, 20.0 * z], palette::GREY, 13.0 * z);
+            label(
+                &ctx,
+                &format!("t = {:.2} s  ({state})", d.time()),
+                [10.0, h - 12.0],
+                palette::INK,
+                15.0 * z,
+            );
+            label(
+                &ctx,
+                "● Xd held   ● X~d   ● end effector: drag it",
+                [10.0, 20.0 * z],
+                palette::GREY,
+                13.0 * z,
+            );
         });
     }
 }
@@ -565,7 +600,13 @@ fn grid(ctx: &web_sys::CanvasRenderingContext2d, v: &View, w: f64, h: f64, z: f6
         let x = v.to_px([k as f64 * step, 0.0])[0];
         line(ctx, &[[x, 0.0], [x, h]], palette::GRID, 1.0);
         if k % 2 == 0 {
-            label(ctx, &format!("{:.1}", k as f64 * step), [x + 2.0, h - 30.0 * z], palette::GREY, 11.0 * z);
+            label(
+                ctx,
+                &format!("{:.1}", k as f64 * step),
+                [x + 2.0, h - 30.0 * z],
+                palette::GREY,
+                11.0 * z,
+            );
         }
         k += 1;
     }
@@ -574,7 +615,13 @@ fn grid(ctx: &web_sys::CanvasRenderingContext2d, v: &View, w: f64, h: f64, z: f6
         let y = v.to_px([0.0, k as f64 * step])[1];
         line(ctx, &[[0.0, y], [w, y]], palette::GRID, 1.0);
         if k % 2 == 0 && k != 0 {
-            label(ctx, &format!("{:.1} m", k as f64 * step), [w - 48.0 * z, y - 2.0], palette::GREY, 11.0 * z);
+            label(
+                ctx,
+                &format!("{:.1} m", k as f64 * step),
+                [w - 48.0 * z, y - 2.0],
+                palette::GREY,
+                11.0 * z,
+            );
         }
         k += 1;
     }

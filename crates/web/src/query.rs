@@ -84,7 +84,13 @@ pub struct PageQuery {
 
 /// Reads the page's own keys from decoded query pairs.
 pub fn page(pairs: &[(String, String)]) -> PageQuery {
-    let get = |k: &str| pairs.iter().rev().find(|(n, _)| n == k).map(|(_, v)| v.as_str());
+    let get = |k: &str| {
+        pairs
+            .iter()
+            .rev()
+            .find(|(n, _)| n == k)
+            .map(|(_, v)| v.as_str())
+    };
     PageQuery {
         lesson: get("lesson").map(str::to_string),
         step: get("step").and_then(|v| v.trim().parse().ok()),
@@ -95,12 +101,20 @@ pub fn page(pairs: &[(String, String)]) -> PageQuery {
 
 /// The query `params_query` (from [`write`]) with the page's own keys set as `keys` says
 /// (`None` removes one) and the others kept from `current` (the address bar's query).
-pub fn with_page_keys(params_query: &str, current: &str, keys: &[(&str, Option<String>)]) -> String {
+pub fn with_page_keys(
+    params_query: &str,
+    current: &str,
+    keys: &[(&str, Option<String>)],
+) -> String {
     let mut out = params_query.to_string();
     for k in PAGE_KEYS {
         let value = match keys.iter().find(|(n, _)| *n == k) {
             Some((_, v)) => v.clone(),
-            None => pairs(current).into_iter().rev().find(|(n, _)| n == k).map(|(_, v)| v),
+            None => pairs(current)
+                .into_iter()
+                .rev()
+                .find(|(n, _)| n == k)
+                .map(|(_, v)| v),
         };
         if let Some(v) = value {
             out.push('&');
@@ -241,10 +255,13 @@ mod tests {
 
     #[test]
     fn the_page_keys_are_not_parameters_and_are_kept() {
-        let (p, m) = read_str("scenario=paper-3&lesson=contact-force&step=2&present=1&mode=hands-on");
+        let (p, m) =
+            read_str("scenario=paper-3&lesson=contact-force&step=2&present=1&mode=hands-on");
         assert!(m.is_empty(), "{m:?}");
         assert_eq!(p.scenario, Scenario::Paper3);
-        let q = page(&pairs("?lesson=contact-force&step=2&present=1&mode=hands-on"));
+        let q = page(&pairs(
+            "?lesson=contact-force&step=2&present=1&mode=hands-on",
+        ));
         assert_eq!(
             q,
             PageQuery {
@@ -255,9 +272,17 @@ mod tests {
             }
         );
         assert_eq!(page(&pairs("?step=x")), PageQuery::default());
-        let url = with_page_keys("scenario=paper-1", "?lesson=a&step=3&controller.gamma=1", &[]);
+        let url = with_page_keys(
+            "scenario=paper-1",
+            "?lesson=a&step=3&controller.gamma=1",
+            &[],
+        );
         assert_eq!(url, "scenario=paper-1&lesson=a&step=3");
-        let url = with_page_keys("scenario=paper-1", "?lesson=a&step=3", &[("step", Some("4".into())), ("lesson", None)]);
+        let url = with_page_keys(
+            "scenario=paper-1",
+            "?lesson=a&step=3",
+            &[("step", Some("4".into())), ("lesson", None)],
+        );
         assert_eq!(url, "scenario=paper-1&step=4");
     }
 

@@ -129,6 +129,9 @@ mod tests {
         assert_eq!(r.first_at_or_after(1.1), 3);
         assert_eq!(r.first_at_or_after(99.0), 10);
         let w = r.since(3.5);
-        assert_eq!(w.iter().map(|s| s.t).collect::<Vec<_>>(), vec![3.5, 4.0, 4.5]);
+        assert_eq!(
+            w.iter().map(|s| s.t).collect::<Vec<_>>(),
+            vec![3.5, 4.0, 4.5]
+        );
     }
 }

@@ -51,7 +51,10 @@ pub fn use_runner() -> Runner {
 /// Writes the parameters into the URL (`history.replaceState`: no new history entry).
 fn write_url(p: &Params) {
     if let Some(h) = web_sys::window().and_then(|w| w.history().ok()) {
-        let url = format!("?{}", query::with_page_keys(&query::write(p), &crate::browser::search(), &[]));
+        let url = format!(
+            "?{}",
+            query::with_page_keys(&query::write(p), &crate::browser::search(), &[])
+        );
         let _ = h.replace_state_with_url(&JsValue::NULL, "", Some(&url));
     }
 }

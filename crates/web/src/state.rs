@@ -266,7 +266,8 @@ impl Lab {
 
     /// Whether the lesson step on screen asks to look at plot or panel `name` (tracked).
     pub fn looking(&self, name: &str) -> bool {
-        self.step().is_some_and(|s| s.look.iter().any(|n| n == name))
+        self.step()
+            .is_some_and(|s| s.look.iter().any(|n| n == name))
     }
 
     /// Whether plot or panel `name` is veiled until the student picks an answer (tracked).

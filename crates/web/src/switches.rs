@@ -169,7 +169,8 @@ impl Switch {
                 memory.remember(k, v);
             }
         }
-        let changes: Vec<(&str, Value)> = self.fields.iter().map(|(k, v)| (*k, v.clone())).collect();
+        let changes: Vec<(&str, Value)> =
+            self.fields.iter().map(|(k, v)| (*k, v.clone())).collect();
         set_all(p, &changes)
     }
 
@@ -234,7 +235,10 @@ mod tests {
         assert_eq!(off.controller.gamma, 0.0);
         assert!(!s.is_on(&off));
         let on = s.on(&off, &m).unwrap();
-        assert_eq!(on.controller.gamma, 40.0, "the previous value, not the preset's");
+        assert_eq!(
+            on.controller.gamma, 40.0,
+            "the previous value, not the preset's"
+        );
         // Nothing remembered: the preset's value.
         let back = s.on(&off, &Memory::default()).unwrap();
         assert_eq!(back.controller.gamma, 100.0);
@@ -251,8 +255,9 @@ mod tests {
                 let mut m = Memory::default();
                 let off = sw.off(&p, &mut m).unwrap();
                 let run = simulate(&off).unwrap();
-                let col = impedance_core::record::Column::from_name(&format!("{}1", t.column_prefix()))
-                    .unwrap();
+                let col =
+                    impedance_core::record::Column::from_name(&format!("{}1", t.column_prefix()))
+                        .unwrap();
                 assert!(
                     run.samples.iter().all(|x| x.get(col) == 0.0),
                     "{s:?} {t:?}: the term is zero when off"

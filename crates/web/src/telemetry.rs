@@ -161,7 +161,11 @@ pub fn lesson(at: Option<LessonStep<'_>>) {
             let v: JsValue = js_sys::Object::new().into();
             set(&v, "name", &l.name.into());
             set(&v, "step", &(l.step as f64).into());
-            set(&v, "picked", &l.picked.map_or(JsValue::NULL, |p| (p as f64).into()));
+            set(
+                &v,
+                "picked",
+                &l.picked.map_or(JsValue::NULL, |p| (p as f64).into()),
+            );
             set(&v, "answer", &(l.answer as f64).into());
             set(&v, "mode", &l.mode.into());
             set(&v, "veils", &l.veils.into());
@@ -220,11 +224,19 @@ pub fn hands_on(h: &HandsOn<'_>) {
     set(&l, "fe", &pair(h.fe));
     set(&l, "ee_px", &pair(h.ee_px));
     set(&l, "grabbed", &h.grabbed.into());
-    set(&l, "error", &h.error.map_or(JsValue::NULL, JsValue::from_str));
+    set(
+        &l,
+        "error",
+        &h.error.map_or(JsValue::NULL, JsValue::from_str),
+    );
     set(&l, "frames", &(h.frames as f64).into());
     let work: js_sys::Array = h.work_ms.iter().map(|&m| JsValue::from_f64(m)).collect();
     set(&l, "workMs", &work);
-    let gaps: js_sys::Array = h.interval_ms.iter().map(|&m| JsValue::from_f64(m)).collect();
+    let gaps: js_sys::Array = h
+        .interval_ms
+        .iter()
+        .map(|&m| JsValue::from_f64(m))
+        .collect();
     set(&l, "intervalMs", &gaps);
 }
 

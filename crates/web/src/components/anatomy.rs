@@ -84,7 +84,10 @@ pub fn AssumptionsPanel() -> impl IntoView {
         })
     };
     let vector = |v: impedance_core::regressor::ParamVector| {
-        v.iter().map(|x| format!("{x:.3}")).collect::<Vec<_>>().join(", ")
+        v.iter()
+            .map(|x| format!("{x:.3}"))
+            .collect::<Vec<_>>()
+            .join(", ")
     };
     let verdict = move || {
         let (err, rho, _, _) = facts();
@@ -93,7 +96,10 @@ pub fn AssumptionsPanel() -> impl IntoView {
         } else if rho > 0.0 {
             ("fails", format!("(38) does not hold: |p − p̂| = {err:.3} is {:.0} times ρ = {rho}. The proof's bound is broken; whatever tracks, u (39) is not designed for it.", err / rho))
         } else {
-            ("fails", format!("(38) does not hold: ρ = 0 (u is off) and |p − p̂| = {err:.3}."))
+            (
+                "fails",
+                format!("(38) does not hold: ρ = 0 (u is off) and |p − p̂| = {err:.3}."),
+            )
         }
     };
     view! {
@@ -126,9 +132,10 @@ pub fn ImpedancePanel() -> impl IntoView {
     let lab = use_lab();
     let fit = move || match lab.mode.get() {
         Mode::HandsOn => lab.live.with(|l| l.fit),
-        Mode::Runs => lab
-            .shown
-            .with(|s| s.as_ref().map_or([None, None], |s| s.metrics().apparent_impedance)),
+        Mode::Runs => lab.shown.with(|s| {
+            s.as_ref()
+                .map_or([None, None], |s| s.metrics().apparent_impedance)
+        }),
     };
     let source = move || match lab.mode.get() {
         Mode::HandsOn => "fitted over the last 5 s of the live loop: pull the arm to give it data",

@@ -17,7 +17,10 @@ fn LiveArm() -> impl IntoView {
     let live = use_live();
     let status = move || {
         lab.live.with(|l| match &l.error {
-            Some(e) => format!("Stopped at t = {:.3} s. {e}. Change a parameter and press Reset.", l.t),
+            Some(e) => format!(
+                "Stopped at t = {:.3} s. {e}. Change a parameter and press Reset.",
+                l.t
+            ),
             None if l.running => format!("Running: t = {:.1} s", l.t),
             None => format!("Paused at t = {:.1} s", l.t),
         })

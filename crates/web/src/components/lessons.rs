@@ -16,13 +16,21 @@ use crate::telemetry;
 /// Writes the mode, presenter mode and the lesson step into the address bar.
 pub fn write_page_keys(lab: Lab) {
     let at = lab.lesson.get_untracked();
-    let name = at.and_then(|a| lessons::list().get(a.lesson)).map(|l| l.name.clone());
+    let name = at
+        .and_then(|a| lessons::list().get(a.lesson))
+        .map(|l| l.name.clone());
     let params = lab.params.with_untracked(query::write);
     let keys = [
         ("lesson", name),
         ("step", at.map(|a| (a.step + 1).to_string())),
-        ("present", lab.present.get_untracked().then(|| "1".to_string())),
-        ("mode", (lab.mode.get_untracked() == Mode::HandsOn).then(|| "hands-on".to_string())),
+        (
+            "present",
+            lab.present.get_untracked().then(|| "1".to_string()),
+        ),
+        (
+            "mode",
+            (lab.mode.get_untracked() == Mode::HandsOn).then(|| "hands-on".to_string()),
+        ),
     ];
     replace_query(&query::with_page_keys(&params, &search(), &keys));
 }
@@ -42,7 +50,11 @@ fn publish(lab: Lab) {
         step: a.step + 1,
         picked: a.picked.map(|p| p + 1),
         answer: s.question.answer,
-        mode: if s.mode == Mode::HandsOn { "hands-on" } else { "runs" },
+        mode: if s.mode == Mode::HandsOn {
+            "hands-on"
+        } else {
+            "runs"
+        },
         veils: s.veils(),
         reveal: s
             .question
@@ -67,13 +79,22 @@ pub fn set_mode(lab: Lab, live: Live, mode: Mode) {
 /// Opens step `step` of lesson `lesson` (indices): its setup, its mode, the question unanswered.
 pub fn open(lab: Lab, runner: Runner, live: Live, lesson: usize, step: usize) {
     let Some(s) = lessons::list().get(lesson).and_then(|l| l.steps.get(step)) else {
-        lab.say(format!("Lessons: no step {} in lesson {}", step + 1, lesson + 1));
+        lab.say(format!(
+            "Lessons: no step {} in lesson {}",
+            step + 1,
+            lesson + 1
+        ));
         return;
     };
     lab.lessons_open.set(false);
-    lab.lesson.set(Some(LessonAt { lesson, step, picked: None }));
+    lab.lesson.set(Some(LessonAt {
+        lesson,
+        step,
+        picked: None,
+    }));
     for (plot, view) in &s.views {
-        if let Some((k, v)) = PlotKind::from_name(plot).and_then(|k| Some((k, k.view_named(view)?))) {
+        if let Some((k, v)) = PlotKind::from_name(plot).and_then(|k| Some((k, k.view_named(view)?)))
+        {
             lab.views.update(|vs| vs.set(k, v));
         }
     }
@@ -101,9 +122,13 @@ fn show_highlight() {
     if wide {
         set_timeout(
             || {
-                let card = web_sys::window()
-                    .and_then(|w| w.document())
-                    .and_then(|d| d.query_selector(".plots > div:not([hidden]) > .card.highlight, .plots > .card.highlight").ok().flatten());
+                let card = web_sys::window().and_then(|w| w.document()).and_then(|d| {
+                    d.query_selector(
+                        ".plots > div:not([hidden]) > .card.highlight, .plots > .card.highlight",
+                    )
+                    .ok()
+                    .flatten()
+                });
                 if let Some(c) = card {
                     c.scroll_into_view_with_bool(true);
                 }
@@ -120,7 +145,10 @@ pub fn open_named(lab: Lab, runner: Runner, live: Live, name: &str, step: Option
         Some((i, l)) => {
             let n = step.unwrap_or(1);
             if n == 0 || n > l.steps.len() {
-                lab.say(format!("URL: step = {n} ignored: lesson {name} has steps 1 to {}", l.steps.len()));
+                lab.say(format!(
+                    "URL: step = {n} ignored: lesson {name} has steps 1 to {}",
+                    l.steps.len()
+                ));
                 open(lab, runner, live, i, 0);
             } else {
                 open(lab, runner, live, i, n - 1);
@@ -129,7 +157,11 @@ pub fn open_named(lab: Lab, runner: Runner, live: Live, name: &str, step: Option
         None => lab.say(format!(
             "URL: lesson = `{}` ignored: no such lesson (the lessons: {})",
             name.chars().take(40).collect::<String>(),
-            lessons::list().iter().map(|l| l.name.as_str()).collect::<Vec<_>>().join(", ")
+            lessons::list()
+                .iter()
+                .map(|l| l.name.as_str())
+                .collect::<Vec<_>>()
+                .join(", ")
         )),
     }
 }
@@ -137,12 +169,17 @@ pub fn open_named(lab: Lab, runner: Runner, live: Live, name: &str, step: Option
 /// The student picks choice `choice` (from 0): the answer is revealed, by new parameters or
 /// by unveiling the plot, and in hands-on mode by a demonstration pull.
 pub fn pick(lab: Lab, runner: Runner, live: Live, choice: usize) {
-    let Some(at) = lab.lesson.get_untracked() else { return };
+    let Some(at) = lab.lesson.get_untracked() else {
+        return;
+    };
     if at.picked.is_some() {
         return;
     }
     let Some(s) = at.step() else { return };
-    lab.lesson.set(Some(LessonAt { picked: Some(choice), ..at }));
+    lab.lesson.set(Some(LessonAt {
+        picked: Some(choice),
+        ..at
+    }));
     if !s.question.reveal.is_empty() {
         match s.revealed() {
             Ok(p) => runner.edit(p, now_ms(), true),
@@ -236,7 +273,9 @@ pub fn LessonCard() -> impl IntoView {
                     let list = q
                         .reveal
                         .iter()
-                        .map(|(k, v)| format!("{k} = {}", impedance_core::params::path::value_text(v)))
+                        .map(|(k, v)| {
+                            format!("{k} = {}", impedance_core::params::path::value_text(v))
+                        })
                         .collect::<Vec<_>>()
                         .join(", ");
                     view! { <p class="hint applied">"Now running with "{list}"."</p> }

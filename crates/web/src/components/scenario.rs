@@ -68,9 +68,14 @@ pub fn ScenarioPanel() -> impl IntoView {
     // In presenter mode a lesson step shows its own controls only.
     let lesson_only = move || lab.present.get() && lab.lesson.with(Option::is_some);
     let any = move || {
-        ["scenario", "controller.kind", "controller.force_map", "controller.regressor"]
-            .iter()
-            .any(|p| lab.control_shown(p))
+        [
+            "scenario",
+            "controller.kind",
+            "controller.force_map",
+            "controller.regressor",
+        ]
+        .iter()
+        .any(|p| lab.control_shown(p))
     };
     view! {
         <section class="group" hidden=move || !any()>

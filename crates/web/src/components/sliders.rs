@@ -6,7 +6,9 @@ use impedance_core::params::path;
 use leptos::prelude::*;
 use serde_json::Value;
 
-use crate::controls::{format_number, parse_number, rate_index, Group, Slider, RATE, RATES, SLIDERS};
+use crate::controls::{
+    format_number, parse_number, rate_index, Group, Slider, RATE, RATES, SLIDERS,
+};
 use crate::runner::use_runner;
 use crate::state::use_lab;
 use crate::switches::sampled_loop;
@@ -181,9 +183,15 @@ fn SliderRow(s: &'static Slider) -> impl IntoView {
     };
     let needs_rate = s.group == Group::RealRobot;
     let no_rate = move || needs_rate && lab.params.with(|p| p.controller.rate_hz.is_none());
-    let off = move || (is_torque && lab.params.with(|p| p.controller.torque_limit.is_none())) || no_rate();
+    let off = move || {
+        (is_torque && lab.params.with(|p| p.controller.torque_limit.is_none())) || no_rate()
+    };
     // A per-axis slider shows with its pair's slider in presenter mode.
-    let name = if s.is_axis_of_pair() { impedance_core::params::path::split_index(s.path).0 } else { s.path };
+    let name = if s.is_axis_of_pair() {
+        impedance_core::params::path::split_index(s.path).0
+    } else {
+        s.path
+    };
     view! {
         <div class="slider" class:off=off hidden=move || !lab.control_shown(name)>
             <label for=id.clone()>{label.clone()}</label>

@@ -351,7 +351,12 @@ impl PlotKind {
 
     /// The plots of the hands-on mode, scrolling over the last seconds (the arm has a canvas
     /// of its own there).
-    pub const LIVE: [PlotKind; 4] = [PlotKind::X1, PlotKind::Force, PlotKind::Terms1, PlotKind::Terms2];
+    pub const LIVE: [PlotKind; 4] = [
+        PlotKind::X1,
+        PlotKind::Force,
+        PlotKind::Terms1,
+        PlotKind::Terms2,
+    ];
 
     /// The canvas name, as in `canvas[data-plot="NAME"]`.
     pub fn name(self) -> &'static str {

@@ -158,7 +158,10 @@ pub fn live_chart(
     lines.extend(kind.levels_of(p).into_iter().map(|l| Line {
         label: l.label,
         color: l.color,
-        points: vec![(span.0, axis.forward(l.value)), (span.1, axis.forward(l.value))],
+        points: vec![
+            (span.0, axis.forward(l.value)),
+            (span.1, axis.forward(l.value)),
+        ],
         dashed: true,
     }));
     ChartSpec {

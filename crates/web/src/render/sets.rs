@@ -299,7 +299,10 @@ mod tests {
             later.push(k);
             done.extend(c.drawn(k, 0.5));
         }
-        assert_eq!(later, vec![Force, Arm, X2, Error, Torque, Terms1, Terms2, Sliding, Eta]);
+        assert_eq!(
+            later,
+            vec![Force, Arm, X2, Error, Torque, Terms1, Terms2, Sliding, Eta]
+        );
         assert_eq!(done.len(), 1);
         assert_eq!(done[0].canvases.len(), PlotKind::ALL.len());
         assert!(c.settled());
