@@ -1,5 +1,5 @@
 //! The hands-on mode in the browser: the animation-frame loop that drives the
-//! [`Driver`](crate::handson::Driver), the pointer's hand, the drawing of the arm canvas (by
+//! [`Driver`], the pointer's hand, the drawing of the arm canvas (by
 //! the canvas' own 2D context: its metres-to-pixels map is [`View`], so the pointer and the
 //! test contract's `ee_px` use the same one) and of the scrolling plots, and the test
 //! contract's `handsOn` field.

@@ -99,7 +99,7 @@ pub fn page(pairs: &[(String, String)]) -> PageQuery {
     }
 }
 
-/// The query `params_query` (from [`write`]) with the page's own keys set as `keys` says
+/// The query `params_query` (from [`write()`]) with the page's own keys set as `keys` says
 /// (`None` removes one) and the others kept from `current` (the address bar's query).
 pub fn with_page_keys(
     params_query: &str,
