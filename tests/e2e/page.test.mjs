@@ -295,8 +295,13 @@ test('CSV, JSON and PNG exports download files', { timeout: 3 * T_RUN }, async (
     const lines = csv.bytes.toString('utf8').trimEnd().split('\n');
     assert.match(lines[0], /^t,q1,q2,/, 'CSV header');
     assert.equal(lines.length, 1 + 5001, 'header + 5001 samples for 5 s');
-    // Every series a plot draws is a column of the CSV (the plots name columns, not strings).
-    const header = lines[0].split(',');
+    // Every series a plot draws is a column of the CSV (the plots name columns, not strings);
+    // the terms of (47) are in the CSV with the terms (`impedance-lab run --csv F --terms`).
+    const terms = await download(page, '#export-csv-terms');
+    assert.equal(terms.name, 'impedance-lab-terms.csv');
+    const termsHeader = terms.bytes.toString('utf8').split('\n')[0];
+    assert.ok(termsHeader.startsWith(lines[0] + ','), 'the same columns, the terms appended');
+    const header = termsHeader.split(',');
     const specs = await plotSpecs(page);
     for (const p of specs) {
       for (const s of p.series) assert.ok(header.includes(s.column), `${p.name}: series ${s.column} in the CSV`);

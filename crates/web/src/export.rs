@@ -3,7 +3,7 @@
 
 use std::time::Duration;
 
-use impedance_core::simulate;
+use impedance_core::{simulate, Run};
 use leptos::prelude::*;
 use wasm_bindgen::{JsCast, JsValue};
 
@@ -54,12 +54,22 @@ fn download_text(name: &str, text: &str, mime: &str) -> Result<(), String> {
 /// Downloads the exact run of the parameters in force as CSV (computed now when the run on
 /// screen is not it).
 pub fn csv(lab: Lab) {
+    export_csv(lab, "impedance-lab.csv", Run::to_csv);
+}
+
+/// Downloads the run's CSV with the five terms of (47) appended (byte-identical to
+/// `impedance-lab run --csv FILE --terms`).
+pub fn csv_with_terms(lab: Lab) {
+    export_csv(lab, "impedance-lab-terms.csv", Run::to_csv_with_terms);
+}
+
+fn export_csv(lab: Lab, name: &str, text: fn(&Run) -> String) {
     let run = match lab.exact_run() {
         Some(r) => Ok(r),
         None => lab.params.with_untracked(simulate).map(std::rc::Rc::new),
     };
     let result = match run {
-        Ok(r) => download_text("impedance-lab.csv", &r.to_csv(), "text/csv"),
+        Ok(r) => download_text(name, &text(&r), "text/csv"),
         Err(e) => Err(format!("no run to export: {e}")),
     };
     if let Err(e) = result {

@@ -101,6 +101,8 @@ pub fn ScenarioPanel() -> impl IntoView {
             </div>
             <div class="buttons" hidden=lesson_only>
                 <button id="export-csv" on:click=move |_| export::csv(lab)>"Export CSV"</button>
+                <button id="export-csv-terms" title="The CSV with the five terms of (47) of each joint appended"
+                    on:click=move |_| export::csv_with_terms(lab)>"CSV with the terms of (47)"</button>
                 <button id="export-json" on:click=move |_| export::params_json(lab)>"Export parameters (JSON)"</button>
                 <button id="clear-messages" on:click=move |_| lab.messages.set(Vec::new())>"Clear messages"</button>
             </div>

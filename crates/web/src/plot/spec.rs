@@ -155,7 +155,25 @@ pub fn live_chart(
             dashed: false,
         })
         .collect();
-    lines.extend(kind.levels_of(p).into_iter().map(|l| Line {
+    lines.extend(level_lines(kind.levels_of(p), span, axis));
+    ChartSpec {
+        title: symlog_title(kind.live_title(), kind, axis)
+            .unwrap_or_else(|| kind.live_title().to_string()),
+        y_label: kind.y_label(),
+        t_range: span,
+        axis,
+        lines,
+        ghost: Vec::new(),
+    }
+}
+
+/// The dashed lines of reference levels across the time span.
+fn level_lines(
+    levels: Vec<super::kind::Level>,
+    span: (f64, f64),
+    axis: Axis,
+) -> impl Iterator<Item = Line> {
+    levels.into_iter().map(move |l| Line {
         label: l.label,
         color: l.color,
         points: vec![
@@ -163,19 +181,16 @@ pub fn live_chart(
             (span.1, axis.forward(l.value)),
         ],
         dashed: true,
-    }));
-    ChartSpec {
-        title: match axis {
-            Axis::SymLog(c) if kind.axis() != axis => {
-                format!("{}, symmetric log (linear within ±{c})", kind.live_title())
-            }
-            _ => kind.live_title().to_string(),
-        },
-        y_label: kind.y_label(),
-        t_range: span,
-        axis,
-        lines,
-        ghost: Vec::new(),
+    })
+}
+
+/// The caption of a view on a symmetric log axis the plot does not have of its own.
+fn symlog_title(base: &str, kind: PlotKind, axis: Axis) -> Option<String> {
+    match axis {
+        Axis::SymLog(c) if kind.axis() != axis => {
+            Some(format!("{base}, symmetric log (linear within ±{c})"))
+        }
+        _ => None,
     }
 }
 
@@ -203,15 +218,7 @@ pub fn chart(
             dashed: false,
         })
         .collect();
-    lines.extend(kind.levels(run).into_iter().map(|l| Line {
-        label: l.label,
-        color: l.color,
-        points: vec![
-            (span.0, axis.forward(l.value)),
-            (span.1, axis.forward(l.value)),
-        ],
-        dashed: true,
-    }));
+    lines.extend(level_lines(kind.levels(run), span, axis));
     let ghost = ghost
         .map(|g| {
             kind.series()
@@ -230,12 +237,10 @@ pub fn chart(
                 .collect()
         })
         .unwrap_or_default();
-    let title = match axis {
-        Axis::SymLog(c) if kind.axis() != axis => {
-            format!("{}, symmetric log (linear within ±{c})", kind.title())
-        }
-        _ if span.0 > 0.0 => format!("{}, from t = {} s", kind.title(), span.0),
-        _ => kind.title().to_string(),
+    let title = match symlog_title(kind.title(), kind, axis) {
+        Some(t) => t,
+        None if span.0 > 0.0 => format!("{}, from t = {} s", kind.title(), span.0),
+        None => kind.title().to_string(),
     };
     ChartSpec {
         title,
