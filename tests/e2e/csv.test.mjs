@@ -20,12 +20,13 @@ after(async () => {
   if (tmp) rmSync(tmp, { recursive: true, force: true });
 });
 
-function cliCsv(scenario, sets) {
+function cliCsv(scenario, sets, terms = false) {
   assert.ok(existsSync(CLI), `the CLI binary ${CLI} exists (cargo build --release -p impedance-lab)`);
-  const file = path.join(tmp, `${scenario}-${sets.length}.csv`);
+  const file = path.join(tmp, `${scenario}-${sets.length}${terms ? '-terms' : ''}.csv`);
   const args = ['run', '--scenario', scenario];
   for (const [k, v] of sets) args.push('--set', `${k}=${v}`);
   args.push('--csv', file);
+  if (terms) args.push('--terms');
   execFileSync(CLI, args, { stdio: ['ignore', 'ignore', 'inherit'] });
   return readFileSync(file);
 }
@@ -61,3 +62,16 @@ for (const [scenario, sets] of CASES) {
     }
   });
 }
+
+test("the page's CSV with the terms of (47) equals the CLI's run --csv F --terms", { timeout: 3 * T_RUN }, async () => {
+  const sets = [['controller.rho', '0'], ['controller.force_map', 'inverse']];
+  const expected = cliCsv('paper-3', sets, true);
+  const { page, context } = await openPage(browser, query([['scenario', 'paper-3'], ...sets]));
+  try {
+    const got = await download(page, '#export-csv-terms');
+    assert.equal(got.name, 'impedance-lab-terms.csv');
+    assert.ok(got.bytes.equals(expected), `CSV differs from the CLI's at ${firstDifference(got.bytes, expected)}`);
+  } finally {
+    await context.close();
+  }
+});
