@@ -504,13 +504,7 @@ impl Live {
                 palette::INK,
                 15.0 * z,
             );
-            label(
-                &ctx,
-                "● Xd held   ● X~d   ● end effector: drag it",
-                [10.0, 20.0 * z],
-                palette::GREY,
-                13.0 * z,
-            );
+            legend(&ctx, z);
         });
     }
 }
@@ -568,6 +562,24 @@ fn label(ctx: &web_sys::CanvasRenderingContext2d, text: &str, at: [f64; 2], c: R
     ctx.set_font(&format!("{size:.0}px sans-serif"));
     ctx.set_fill_style_str(&c.css());
     let _ = ctx.fill_text(text, at[0], at[1]);
+}
+
+/// The key of the arm canvas, top left: what each dot is.
+fn legend(ctx: &web_sys::CanvasRenderingContext2d, z: f64) {
+    let mut x = 12.0 * z;
+    let y = 18.0 * z;
+    for (c, r, text) in [
+        (palette::DESIRED, 6.0, "Xd, held"),
+        (palette::MODIFIED, 4.0, "X~d (15)"),
+        (palette::MEASURED, 8.0, "end effector: drag it"),
+        (palette::LIMIT, 6.0, "your hand"),
+    ] {
+        dot(ctx, [x, y - 4.0 * z], r * z, c);
+        ctx.set_font(&format!("{:.0}px sans-serif", 13.0 * z));
+        let w = ctx.measure_text(text).map_or(80.0, |m| m.width());
+        label(ctx, text, [x + 10.0 * z, y], palette::INK, 13.0 * z);
+        x += w + 30.0 * z;
+    }
 }
 
 /// A zigzag spring from `a` to `b`.
