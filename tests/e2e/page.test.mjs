@@ -311,14 +311,21 @@ test('CSV, JSON and PNG exports download files', { timeout: 3 * T_RUN }, async (
     assert.match(json.name, /\.json$/);
     const obj = JSON.parse(json.bytes.toString('utf8'));
     assert.equal(typeof obj, 'object');
-
+  } finally {
+    await context.close();
+  }
+  // The PNGs from a page of their own: headless Chromium let this page's eleventh download (three
+  // files, then eight PNGs) time out, though each of them downloads alone and twelve PNGs in a row do.
+  const second = await openPage(browser);
+  try {
+    const specs = await plotSpecs(second.page);
     for (const { name } of specs) {
-      const png = await download(page, `[data-export-png="${name}"]`);
+      const png = await download(second.page, `[data-export-png="${name}"]`).catch((e) => assert.fail(`${name}: no PNG download (${e.message.split('\n')[0]})`));
       assert.match(png.name, /\.png$/, `${name}: a .png file`);
       assert.deepEqual([...png.bytes.subarray(0, 8)], [137, 80, 78, 71, 13, 10, 26, 10], `${name}: PNG bytes`);
     }
   } finally {
-    await context.close();
+    await second.context.close();
   }
 });
 

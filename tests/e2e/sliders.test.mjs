@@ -23,7 +23,9 @@ const NUMERIC = [
 // the torque limit its switch.
 // The impedance filter only moves with a contact force (or a force reference), so its sliders are
 // checked against the wall too.
+// The real robot's delay and noise need the sampled loop (and the seed some noise to draw).
 function contextFor(p) {
+  if (p.startsWith('sensor.') || p === 'controller.delay_ticks') return 'sampled';
   if (p.startsWith('wall.') || p.startsWith('impedance.')) return 'paper-3';
   if (p.startsWith('controller.adaptation_gain') || p.startsWith('controller.phi0')) return 'paper-2';
   if (p.startsWith('controller.torque_limit')) return 'torque-limit';
@@ -33,7 +35,7 @@ function contextFor(p) {
 // reference acts along x, so Fe2 - F_ref2 = 0 and the y axis of the impedance filter never moves.
 // They must still update their number field and redraw without error.
 const INERT = /^impedance\.(mass|damping|stiffness)\[1\]$/;
-const CONTEXTS = ['paper-1', 'paper-2', 'paper-3', 'torque-limit'];
+const CONTEXTS = ['paper-1', 'paper-2', 'paper-3', 'torque-limit', 'sampled'];
 
 let browser;
 const found = new Map(); // path -> contexts where the slider exists
@@ -56,6 +58,7 @@ after(async () => {
 });
 
 async function open(ctx) {
+  if (ctx === 'sampled') return openPage(browser, '?scenario=paper-3&controller.rate_hz=1000&sensor.force_noise=0.1');
   const scenario = ctx === 'torque-limit' ? 'paper-1' : ctx;
   const o = await openPage(browser, `?scenario=${scenario}`);
   if (ctx === 'torque-limit' && !(await o.page.isChecked('#torque-limit-enabled'))) {

@@ -22,6 +22,9 @@ use crate::state::describe;
 
 /// The longest frame that is simulated in full, s (a longer one is cut to this).
 pub const MAX_FRAME_S: f64 = 0.05;
+/// The most RK4 steps one frame takes (a tiny `dt` then runs slower than real time instead of
+/// blocking the tab).
+pub const MAX_STEPS_PER_FRAME: u64 = 20_000;
 /// How many seconds the plots scroll over.
 pub const WINDOW_S: f64 = 5.0;
 /// The speeds offered.
@@ -216,6 +219,10 @@ impl Driver {
         let want = wall_s.clamp(0.0, MAX_FRAME_S) * self.speed / dt + self.carry;
         let steps = want.floor().max(0.0);
         self.carry = want - steps;
+        if steps as u64 > MAX_STEPS_PER_FRAME {
+            self.carry = 0.0;
+            return MAX_STEPS_PER_FRAME;
+        }
         steps as u64
     }
 
@@ -245,7 +252,7 @@ impl Driver {
 /// Enough samples for [`WINDOW_S`] seconds at the recording interval of `p`.
 fn ring_capacity(p: &Params) -> usize {
     let every = p.sim.dt * f64::from(p.sim.record_every);
-    ((WINDOW_S / every.max(1e-6)).ceil() as usize + 2).min(200_000)
+    ((WINDOW_S / every.max(1e-6)).ceil() as usize + 2).min(50_000)
 }
 
 /// The arm canvas's view: metres to CSS pixels with equal scales on both axes, y up.
@@ -353,6 +360,14 @@ mod tests {
         let mut d = Driver::new(&free(), Hold::Fixed);
         d.frame(10.0, None);
         assert!((d.time() - MAX_FRAME_S).abs() < 1e-9, "a long frame is cut");
+        let mut fine = free();
+        fine.sim.dt = 1e-6;
+        let mut f = Driver::new(&fine, Hold::Fixed);
+        assert_eq!(
+            f.frame(1.0 / 60.0, None).steps,
+            MAX_STEPS_PER_FRAME,
+            "a tiny dt runs slower, never blocks"
+        );
         d.paused = true;
         assert_eq!(d.frame(0.1, None), Frame::default());
         assert!(!d.running());

@@ -408,7 +408,7 @@ pub fn json_at<'a>(v: &'a Value, path: &str) -> Option<&'a Value> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::handson::{live_params, Driver, Hand, Hold, HAND_DAMPING, HAND_STIFFNESS};
+    use crate::handson::{Driver, Hand, Hold, HAND_DAMPING, HAND_STIFFNESS};
     use crate::plot::PlotKind;
     use impedance_core::{simulate, Metrics, Run};
 
@@ -539,7 +539,6 @@ checks = [{ what = "bogus(x1)", min = 1 }, { what = "x1" }]
         if let Some(e) = d.error() {
             return Err(e.to_string());
         }
-        let _ = live_params(p, Hold::Fixed);
         Ok((d.last().ok_or("no sample")?.x[0] - rest[0]) * 1e3)
     }
 

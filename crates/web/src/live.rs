@@ -225,7 +225,7 @@ impl Live {
             self.inner.update_value(|i| i.last = None);
             return;
         }
-        let Some((hand, t, fresh, chart)) = self
+        let Some((hand, t, chart)) = self
             .inner
             .try_update_value(|i| {
                 let wall = i.last.map_or(0.0, |l| (start - l) / 1e3);
@@ -252,7 +252,7 @@ impl Live {
                     i.next_chart += 1;
                     k
                 });
-                Some((hand, t, f.samples > 0, chart))
+                Some((hand, t, chart))
             })
             .flatten()
         else {
@@ -265,7 +265,6 @@ impl Live {
         let work = now_ms() - start;
         self.inner.update_value(|i| keep_last(&mut i.work_ms, work));
         self.publish(hand, t);
-        let _ = fresh;
         if start - self.inner.with_value(|i| i.last_status) >= STATUS_MS {
             self.refresh(start - self.inner.with_value(|i| i.last_fit) >= FIT_MS);
         }

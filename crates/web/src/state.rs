@@ -305,14 +305,23 @@ impl Lab {
     }
 }
 
-/// The coarse preview of a run: the step raised to [`PREVIEW_DT`], samples kept as far apart as
-/// the exact run's (at least one step).
+/// The coarse preview of a run: the step raised to [`PREVIEW_DT`] (for a sampled loop, to the
+/// largest step at most that long that is a whole fraction of the control period, so that the
+/// preview of 2 kHz control is valid too), samples kept as far apart as the exact run's (at
+/// least one step).
 pub fn preview_of(p: &Params) -> Params {
     let mut c = p.clone();
-    if p.sim.dt < PREVIEW_DT {
+    let coarse = match p.controller.rate_hz {
+        Some(rate) if rate > 0.0 => {
+            let period = 1.0 / rate;
+            period / (period / PREVIEW_DT).ceil().max(1.0)
+        }
+        _ => PREVIEW_DT,
+    };
+    if p.sim.dt < coarse {
         let rec = p.sim.dt * f64::from(p.sim.record_every);
-        c.sim.dt = PREVIEW_DT;
-        c.sim.record_every = ((rec / PREVIEW_DT).round() as u32).max(1);
+        c.sim.dt = coarse;
+        c.sim.record_every = ((rec / coarse).round() as u32).max(1);
     }
     c
 }
@@ -366,6 +375,24 @@ mod tests {
             coarse,
             "already coarse: the preview is exact"
         );
+    }
+
+    #[test]
+    fn the_preview_of_a_sampled_loop_is_valid_at_every_offered_rate() {
+        let mut p = Params::preset(Scenario::Paper3);
+        for rate in crate::controls::RATES {
+            p.controller.rate_hz = Some(rate);
+            p.controller.delay_ticks = 1;
+            let c = preview_of(&p);
+            assert!(c.validate().is_ok(), "{rate} Hz: {:?}", c.validate());
+            assert!(
+                c.sim.dt <= PREVIEW_DT && c.sim.dt >= p.sim.dt,
+                "{rate} Hz: dt {}",
+                c.sim.dt
+            );
+        }
+        p.controller.rate_hz = Some(250.0);
+        assert_eq!(preview_of(&p).sim.dt, PREVIEW_DT);
     }
 
     #[test]
