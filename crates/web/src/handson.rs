@@ -362,9 +362,10 @@ mod tests {
         assert!((d.time() - MAX_FRAME_S).abs() < 1e-9, "a long frame is cut");
         let mut fine = free();
         fine.sim.dt = 1e-6;
+        fine.sim.duration = 1.0;
         let mut f = Driver::new(&fine, Hold::Fixed);
         assert_eq!(
-            f.frame(1.0 / 60.0, None).steps,
+            f.frame(MAX_FRAME_S, None).steps,
             MAX_STEPS_PER_FRAME,
             "a tiny dt runs slower, never blocks"
         );
