@@ -403,6 +403,24 @@ test('presenter mode at 1024x768: no overflow, large type, the step\'s controls 
       await context.close();
     }
   }
+  // A hands-on step in presenter mode: the arm gets the room to be grabbed.
+  {
+    const { page, context, log } = await openPage(browser, '?lesson=feel-impedance&step=1&present=1', { viewport: { width: 1024, height: 768 }, wait: false });
+    try {
+      await page.waitForFunction(() => document.body.dataset.ready === '1', null, { timeout: T_RUN });
+      await waitStep(page, 'feel-impedance', 1);
+      assert.deepEqual(await overflow(page), [], 'hands-on in presenter mode: nothing sticks out sideways');
+      const arm = await armBox(page);
+      assert.ok(arm.height >= 250 && arm.y + arm.height <= 768, `the arm canvas is large and on screen: ${JSON.stringify(arm)}`);
+      await page.click('#lesson-card .choice[data-choice-index="2"]');
+      await page.waitForFunction(() => window.__impedanceLab.handsOn.grabbed === true, null, { timeout: T_RUN });
+      await waitLiveTime(page, (await live(page)).t + 1.5);
+      await shot(page, 'presenter-hands-on-1024x768');
+      assert.deepEqual(log.pageErrors, [], 'no page error');
+    } finally {
+      await context.close();
+    }
+  }
   // The Presenter control switches it on a plain page.
   const { page, context } = await openPage(browser, '?scenario=paper-3', { viewport: { width: 1024, height: 768 } });
   try {

@@ -489,7 +489,8 @@ impl Live {
                 } else {
                     a[0] + 12.0
                 };
-                label(&ctx, &text, [x, a[1] - 12.0 * z], palette::LIMIT, 15.0 * z);
+                let y = (a[1] - 12.0 * z).max(40.0 * z);
+                label(&ctx, &text, [x, y], palette::LIMIT, 15.0 * z);
             }
             let state = match (d.error(), d.paused) {
                 (Some(_), _) => "stopped".to_string(),
@@ -503,7 +504,7 @@ impl Live {
                 palette::INK,
                 15.0 * z,
             );
-            legend(&ctx, z);
+            legend(&ctx, z, w);
         });
     }
 }
@@ -564,18 +565,23 @@ fn label(ctx: &web_sys::CanvasRenderingContext2d, text: &str, at: [f64; 2], c: R
 }
 
 /// The key of the arm canvas, top left: what each dot is.
-fn legend(ctx: &web_sys::CanvasRenderingContext2d, z: f64) {
+fn legend(ctx: &web_sys::CanvasRenderingContext2d, z: f64, width: f64) {
     let mut x = 12.0 * z;
-    let y = 18.0 * z;
+    let mut y = 18.0 * z;
     for (c, r, text) in [
         (palette::DESIRED, 6.0, "Xd, held"),
         (palette::MODIFIED, 4.0, "X~d (15)"),
         (palette::MEASURED, 8.0, "end effector: drag it"),
         (palette::LIMIT, 6.0, "your hand"),
     ] {
-        dot(ctx, [x, y - 4.0 * z], r * z, c);
         ctx.set_font(&format!("{:.0}px sans-serif", 13.0 * z));
         let w = ctx.measure_text(text).map_or(80.0, |m| m.width());
+        // A new row when this entry would leave the canvas.
+        if x > 12.0 * z && x + 10.0 * z + w > width - 4.0 {
+            x = 12.0 * z;
+            y += 18.0 * z;
+        }
+        dot(ctx, [x, y - 4.0 * z], r * z, c);
         label(ctx, text, [x + 10.0 * z, y], palette::INK, 13.0 * z);
         x += w + 30.0 * z;
     }
@@ -606,11 +612,13 @@ fn grid(ctx: &web_sys::CanvasRenderingContext2d, v: &View, w: f64, h: f64, z: f6
     let lo = v.to_m([0.0, h]);
     let hi = v.to_m([w, 0.0]);
     let step = 0.05;
+    // Labels every 10 cm, when 10 cm is wide enough for one.
+    let room = 0.1 * v.px_per_m >= 34.0 * z;
     let mut k = (lo[0] / step).ceil() as i64;
     while (k as f64) * step <= hi[0] {
         let x = v.to_px([k as f64 * step, 0.0])[0];
         line(ctx, &[[x, 0.0], [x, h]], palette::GRID, 1.0);
-        if k % 2 == 0 {
+        if room && k % 2 == 0 {
             label(
                 ctx,
                 &format!("{:.1}", k as f64 * step),
@@ -625,7 +633,7 @@ fn grid(ctx: &web_sys::CanvasRenderingContext2d, v: &View, w: f64, h: f64, z: f6
     while (k as f64) * step <= hi[1] {
         let y = v.to_px([0.0, k as f64 * step])[1];
         line(ctx, &[[0.0, y], [w, y]], palette::GRID, 1.0);
-        if k % 2 == 0 && k != 0 {
+        if room && k % 2 == 0 && k != 0 {
             label(
                 ctx,
                 &format!("{:.1} m", k as f64 * step),
