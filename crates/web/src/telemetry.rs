@@ -20,6 +20,9 @@
 //! | `refineMs` | number[] | per exact run: its simulation plus drawing time, ms |
 //! | `idle()` | function → bool | nothing queued, armed, computing or left to draw, and the URL written: the page shows the final run of its parameters on every canvas |
 //! | `shownParam(path)` | function → string or null | the value (JSON text) at a dotted path of the parameters of the run on screen; `null` before a run or for an unknown path |
+//! | `lessons` | string[] | the names of the built-in lessons, in the list's order (`?lesson=NAME&step=N` opens one) |
+//! | `lesson` | object or null | the lesson step on screen: `{ name, step, picked, answer, mode, veils, reveal }` (`step` counted from 1; `picked` and `answer` are choice numbers counted from 1, `picked` null until the pick; `mode` is `runs` or `hands-on`; `veils`: the highlighted plots are veiled until the pick; `reveal`: the dotted parameters the pick applies, path to JSON text); null without a lesson |
+//! | `handsOn` | object | the hands-on loop, updated every frame: `{ running, paused, t, x: [x1, x2], fe: [f1, f2], ee_px: [px, py], grabbed, error, frames, workMs }`: `t` the loop's time (s), `x` the end effector (m), `fe` the force on it (N, Fe), `ee_px` the end effector in CSS pixels from the arm canvas's (`canvas[data-live="arm"]`) top left corner, `grabbed` whether a hand pulls, `error` the message that stopped the loop or null, `frames` the frames so far, `workMs` the last frames' work (simulation and drawing, ms, up to 600), `intervalMs` the last intervals between frames (ms); `{ running: false }` before the mode is first opened |
 //! | `sweep` | object | the Sweep panel ([`crate::sweep`]), see below |
 //!
 //! The `sweep` object:
@@ -147,6 +150,15 @@ pub fn install(lab: Lab, idle: impl Fn() -> bool + 'static) {
     });
     set(&o, "shownParam", &shown.into_js_value());
     set(&o, "sweep", &js_sys::Object::new());
+    let names: js_sys::Array = crate::lessons::list()
+        .iter()
+        .map(|l| JsValue::from_str(&l.name))
+        .collect();
+    set(&o, "lessons", &names);
+    set(&o, "lesson", &JsValue::NULL);
+    let live: JsValue = js_sys::Object::new().into();
+    set(&live, "running", &false.into());
+    set(&o, "handsOn", &live);
     set(&w, NAME, &o);
     sweep(&SweepReport::default());
 }
@@ -293,6 +305,112 @@ pub fn install_sweep(
         v
     });
     set(&s, "envelope", &envelope.into_js_value());
+}
+
+/// The lesson step on screen, for [`lesson`].
+pub struct LessonStep<'a> {
+    /// The lesson's name.
+    pub name: &'a str,
+    /// The step, counted from 1.
+    pub step: usize,
+    /// The choice picked, counted from 1.
+    pub picked: Option<usize>,
+    /// The right choice, counted from 1.
+    pub answer: usize,
+    /// `runs` or `hands-on`.
+    pub mode: &'a str,
+    /// Whether the highlighted plots are veiled until the pick.
+    pub veils: bool,
+    /// The reveal's dotted parameters and their values (JSON text).
+    pub reveal: Vec<(&'a str, String)>,
+}
+
+/// Publishes the lesson step on screen (`lesson`), or none.
+pub fn lesson(at: Option<LessonStep<'_>>) {
+    let Some(o) = lab_object() else { return };
+    let v = match at {
+        None => JsValue::NULL,
+        Some(l) => {
+            let v: JsValue = js_sys::Object::new().into();
+            set(&v, "name", &l.name.into());
+            set(&v, "step", &(l.step as f64).into());
+            set(
+                &v,
+                "picked",
+                &l.picked.map_or(JsValue::NULL, |p| (p as f64).into()),
+            );
+            set(&v, "answer", &(l.answer as f64).into());
+            set(&v, "mode", &l.mode.into());
+            set(&v, "veils", &l.veils.into());
+            let reveal: JsValue = js_sys::Object::new().into();
+            for (k, text) in &l.reveal {
+                set(&reveal, k, &JsValue::from_str(text));
+            }
+            set(&v, "reveal", &reveal);
+            v
+        }
+    };
+    set(&o, "lesson", &v);
+}
+
+/// What the hands-on loop publishes every frame.
+pub struct HandsOn<'a> {
+    /// Advancing.
+    pub running: bool,
+    /// Paused by the user.
+    pub paused: bool,
+    /// The loop's time, s.
+    pub t: f64,
+    /// The end effector, m.
+    pub x: [f64; 2],
+    /// The force on it, N.
+    pub fe: [f64; 2],
+    /// The end effector on the arm canvas, CSS px.
+    pub ee_px: [f64; 2],
+    /// A hand pulls.
+    pub grabbed: bool,
+    /// The error that stopped the loop.
+    pub error: Option<&'a str>,
+    /// Frames drawn.
+    pub frames: u64,
+    /// The last frames' work, ms.
+    pub work_ms: &'a [f64],
+    /// The last intervals between frames, ms.
+    pub interval_ms: &'a [f64],
+}
+
+fn pair(v: [f64; 2]) -> JsValue {
+    js_sys::Array::of2(&v[0].into(), &v[1].into()).into()
+}
+
+/// Publishes the hands-on loop's state (`handsOn`).
+pub fn hands_on(h: &HandsOn<'_>) {
+    let Some(o) = lab_object() else { return };
+    let l = get(&o, "handsOn");
+    if !l.is_object() {
+        return;
+    }
+    set(&l, "running", &h.running.into());
+    set(&l, "paused", &h.paused.into());
+    set(&l, "t", &h.t.into());
+    set(&l, "x", &pair(h.x));
+    set(&l, "fe", &pair(h.fe));
+    set(&l, "ee_px", &pair(h.ee_px));
+    set(&l, "grabbed", &h.grabbed.into());
+    set(
+        &l,
+        "error",
+        &h.error.map_or(JsValue::NULL, JsValue::from_str),
+    );
+    set(&l, "frames", &(h.frames as f64).into());
+    let work: js_sys::Array = h.work_ms.iter().map(|&m| JsValue::from_f64(m)).collect();
+    set(&l, "workMs", &work);
+    let gaps: js_sys::Array = h
+        .interval_ms
+        .iter()
+        .map(|&m| JsValue::from_f64(m))
+        .collect();
+    set(&l, "intervalMs", &gaps);
 }
 
 /// The first run (or its error) is on screen.

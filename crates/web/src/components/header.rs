@@ -3,12 +3,18 @@
 
 use leptos::prelude::*;
 
+use crate::components::lessons::{set_mode, write_page_keys};
+use crate::lessons::Mode;
+use crate::live::use_live;
+use crate::render::{use_render, Reason, Scope};
 use crate::state::use_lab;
 
 /// The page's header.
 #[component]
 pub fn Header() -> impl IntoView {
     let lab = use_lab();
+    let live = use_live();
+    let render = use_render();
     // What the plots show: nothing yet, a preview or the exact run.
     let badge = move || {
         lab.shown.with(|s| match s {
@@ -20,7 +26,23 @@ pub fn Header() -> impl IntoView {
     view! {
         <header class="top">
             <div class="brand">
-                <h1>"Impedance Lab"</h1>
+                <div class="title-row">
+                    <h1>"Impedance Lab"</h1>
+                <nav class="modes" aria-label="mode">
+                    <button id="mode-runs" class="tab" aria-pressed=move || (lab.mode.get() == Mode::Runs).to_string()
+                        on:click=move |_| set_mode(lab, live, Mode::Runs)>"5-second runs"</button>
+                    <button id="mode-hands-on" class="tab" aria-pressed=move || (lab.mode.get() == Mode::HandsOn).to_string()
+                        on:click=move |_| set_mode(lab, live, Mode::HandsOn)>"Hands-on"</button>
+                    <button id="lessons" class="tab" aria-expanded=move || lab.lessons_open.get().to_string()
+                        on:click=move |_| lab.lessons_open.update(|o| *o = !*o)>"Lessons"</button>
+                    <button id="presenter" class="tab" aria-pressed=move || lab.present.get().to_string()
+                        on:click=move |_| {
+                            lab.present.update(|p| *p = !*p);
+                            write_page_keys(lab);
+                            render.redraw(Reason::View, Scope::All, None);
+                        }>"Presenter"</button>
+                </nav>
+                </div>
                 <p class="lede">
                     "A two-link arm under the robust (47) and adaptive robust (57) impedance controllers. "
                     "Move a slider: the plots follow it with the exact run when one is computed within two frames, "
