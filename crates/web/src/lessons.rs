@@ -115,8 +115,8 @@ pub struct Question {
     pub answer: usize,
     /// What the run shows, said after the pick.
     pub explain: String,
-    /// Dotted parameters applied over the setup once the student has picked (empty: the
-    /// highlighted plots are veiled until then, and unveiled by the pick).
+    /// Dotted parameters applied over the setup once the student has picked (empty, and no
+    /// `pull`: the highlighted plots are veiled until then, and unveiled by the pick).
     #[serde(default)]
     pub reveal: BTreeMap<String, Value>,
     /// Hands-on: after the pick the page pulls the end effector for 2 s with the hand's
@@ -203,10 +203,10 @@ impl Step {
         build(&self.setup, &self.question.reveal)
     }
 
-    /// Whether the highlighted plots are veiled until the pick (the question reveals nothing
-    /// by new parameters: the run on screen already shows the answer).
+    /// Whether the highlighted plots are veiled until the pick: the question reveals nothing by
+    /// new parameters or by a hands-on pull, so the run on screen already shows the answer.
     pub fn veils(&self) -> bool {
-        self.question.reveal.is_empty()
+        self.question.reveal.is_empty() && self.question.pull.is_none()
     }
 
     /// Whether presenter mode shows the control of `name` (a slider path, a switch id or a
