@@ -41,6 +41,17 @@ export async function launch() {
   });
 }
 
+/** A mouse drag along the line y from x = from to x = to: `moves` moves `gapMs` apart, as a hand drags. */
+export async function mouseDrag(page, y, from, to, { moves = 40, gapMs = 25 } = {}) {
+  await page.mouse.move(from, y);
+  await page.mouse.down();
+  for (let i = 1; i <= moves; i++) {
+    await page.mouse.move(from + ((to - from) * i) / moves, y);
+    await new Promise((r) => setTimeout(r, gapMs));
+  }
+  await page.mouse.up();
+}
+
 let pageUrlCache;
 /** The page's URL: IMPEDANCE_PAGE_URL, else the first of a few candidates that serves HTML loading pkg/. */
 export async function pageUrl() {

@@ -11,7 +11,7 @@ import { writeFileSync } from 'node:fs';
 import { loadavg } from 'node:os';
 import path from 'node:path';
 import {
-  launch, openPage, sliderSel, sliderValue, sameNumber, waitIdle, plotSpecs, percentile, text, OUT_DIR, T_RUN,
+  launch, mouseDrag, openPage, sliderSel, sliderValue, sameNumber, waitIdle, plotSpecs, percentile, text, OUT_DIR, T_RUN,
 } from './helpers.mjs';
 
 const SLIDER = 'controller.gamma';
@@ -93,13 +93,7 @@ test('slider-to-redraw latency (figures reported; correctness asserted)', { time
     const x1 = box.x + box.width * 0.8;
     for (const [from, to] of [[x0, x1], [x1, x0 + box.width * 0.1]]) {
       const before = await sliderValue(page, SLIDER);
-      await page.mouse.move(from, y);
-      await page.mouse.down();
-      for (let i = 1; i <= 40; i++) {
-        await page.mouse.move(from + ((to - from) * i) / 40, y);
-        await pause(25);
-      }
-      await page.mouse.up();
+      await mouseDrag(page, y, from, to);
       assert.ok(!sameNumber(await sliderValue(page, SLIDER), before), 'the drag moved the slider');
       await assertFinal(page, canvases, 'after a drag');
     }

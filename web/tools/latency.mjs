@@ -11,7 +11,7 @@
 // answers it. Prints p50 and p95 of both over all inputs, the main thread's tasks over 50 ms
 // (PerformanceObserver 'longtask') and the load average. Needs only the page's test contract
 // (window.__impedanceLab: idle(), exact, shownParam), so it measures older builds as well.
-import { chromium } from 'playwright-core';
+import { launch, mouseDrag } from '../../tests/e2e/helpers.mjs';
 import { loadavg } from 'node:os';
 
 const args = process.argv.slice(2);
@@ -29,12 +29,7 @@ const pause = (ms) => new Promise((r) => setTimeout(r, ms));
 const pct = (s, p) => (s.length ? s[Math.min(s.length - 1, Math.max(0, Math.ceil((p / 100) * s.length) - 1))] : NaN);
 const f1 = (x) => (Number.isFinite(x) ? x.toFixed(1) : 'n/a');
 
-const browser = await chromium.launch({
-  executablePath: process.env.CHROMIUM || '/usr/bin/chromium',
-  headless: true,
-  args: ['--no-sandbox', '--disable-gpu', '--disable-quic', '--no-first-run',
-    '--disable-background-networking', '--disable-component-update', '--disable-sync'],
-});
+const browser = await launch();
 
 /** Installs the recorders before the page's own scripts run. */
 function recorders(slider) {
@@ -79,13 +74,7 @@ async function session(url) {
   const x0 = box.x + box.width * 0.2;
   const x1 = box.x + box.width * 0.8;
   for (const [from, to] of [[x0, x1], [x1, x0 + box.width * 0.1]]) {
-    await page.mouse.move(from, y);
-    await page.mouse.down();
-    for (let i = 1; i <= 40; i++) {
-      await page.mouse.move(from + ((to - from) * i) / 40, y);
-      await pause(25);
-    }
-    await page.mouse.up();
+    await mouseDrag(page, y, from, to);
     await page.waitForFunction(() => window.__impedanceLab.idle(), null, { timeout: 60000 });
   }
   const rec = await page.evaluate(() => { window.__rec.on = false; return window.__rec; });

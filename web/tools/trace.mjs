@@ -8,7 +8,7 @@
 // paint, GC, ...). With --profile, a V8 CPU profile of the same drag gives the self time by
 // function (the wasm functions by their Rust names). --save writes the raw trace (open it in
 // Chromium's DevTools, Performance panel).
-import { chromium } from 'playwright-core';
+import { launch, mouseDrag } from '../../tests/e2e/helpers.mjs';
 import { loadavg } from 'node:os';
 import { writeFileSync } from 'node:fs';
 
@@ -28,12 +28,7 @@ const pause = (ms) => new Promise((r) => setTimeout(r, ms));
 const pct = (s, p) => (s.length ? s[Math.min(s.length - 1, Math.max(0, Math.ceil((p / 100) * s.length) - 1))] : NaN);
 const f1 = (x) => (Number.isFinite(x) ? x.toFixed(1) : 'n/a');
 
-const browser = await chromium.launch({
-  executablePath: process.env.CHROMIUM || '/usr/bin/chromium',
-  headless: true,
-  args: ['--no-sandbox', '--disable-gpu', '--disable-quic', '--no-first-run',
-    '--disable-background-networking', '--disable-component-update', '--disable-sync'],
-});
+const browser = await launch();
 
 /** One drag of the gamma slider, as the e2e latency test drags, then rest. */
 async function drag(page) {
@@ -43,13 +38,7 @@ async function drag(page) {
   const y = box.y + box.height / 2;
   const from = box.x + box.width * 0.2;
   const to = box.x + box.width * 0.8;
-  await page.mouse.move(from, y);
-  await page.mouse.down();
-  for (let i = 1; i <= 40; i++) {
-    await page.mouse.move(from + ((to - from) * i) / 40, y);
-    await pause(25);
-  }
-  await page.mouse.up();
+  await mouseDrag(page, y, from, to);
   await page.waitForFunction(() => window.__impedanceLab.idle(), null, { timeout: 60000 });
 }
 
