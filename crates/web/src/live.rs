@@ -87,15 +87,6 @@ fn live_canvas(name: &str) -> Option<web_sys::HtmlCanvasElement> {
     el.dyn_into::<web_sys::HtmlCanvasElement>().ok()
 }
 
-/// The zoom of presenter mode (fonts and lines), 1 otherwise.
-pub fn zoom(lab: Lab) -> f64 {
-    if lab.present.get_untracked() {
-        1.6
-    } else {
-        1.0
-    }
-}
-
 impl Live {
     /// A loop for `lab` (nothing runs before [`Live::start`]).
     pub fn new(lab: Lab) -> Live {
@@ -395,7 +386,7 @@ impl Live {
             ))
         });
         if let Some(chart) = chart {
-            if let Err(e) = draw::chart(c, &chart, dpr * zoom(self.lab)) {
+            if let Err(e) = draw::chart(c, &chart, dpr * self.lab.zoom()) {
                 web_sys::console::warn_1(&format!("live plot {}: {e}", kind.name()).into());
             }
         }
@@ -416,7 +407,7 @@ impl Live {
         else {
             return;
         };
-        let z = zoom(self.lab);
+        let z = self.lab.zoom();
         self.inner.update_value(|i| {
             let Some(d) = i.driver.as_ref() else { return };
             let p = d.live();

@@ -12,8 +12,11 @@ use std::cell::RefCell;
 use impedance_core::params::path;
 use impedance_core::{Params, ParamsBuilder};
 
+/// The prefix of the Sweep panel's URL fields ([`crate::sweep::url`] reads and writes them).
+pub const SWEEP_SECTION: &str = "sweep.";
+
 /// The prefixes of the URL fields that are not parameters, read by their own modules.
-pub const SECTIONS: &[&str] = &[crate::sweep::url::PREFIX];
+pub const SECTIONS: &[&str] = &[SWEEP_SECTION];
 
 thread_local! {
     /// Each section's query text, by prefix (the page has one URL, as it has one thread).

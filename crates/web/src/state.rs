@@ -270,6 +270,15 @@ impl Lab {
             .is_some_and(|s| s.look.iter().any(|n| n == name))
     }
 
+    /// The zoom of fonts and lines on the canvases: 1.6 in presenter mode, 1 otherwise (untracked).
+    pub fn zoom(&self) -> f64 {
+        if self.present.get_untracked() {
+            1.6
+        } else {
+            1.0
+        }
+    }
+
     /// Whether plot or panel `name` is veiled until the student picks an answer (tracked).
     pub fn veiled(&self, name: &str) -> bool {
         let unanswered = self.lesson.with(|l| l.is_some_and(|l| l.picked.is_none()));

@@ -56,7 +56,7 @@ use wasm_bindgen::{JsCast, JsValue};
 use crate::browser::{get, set};
 
 use crate::plot::PlotKind;
-use crate::render::Reason;
+use crate::render::sets::Reason;
 use crate::state::{Lab, Timings};
 use crate::sweep::family::Band;
 use crate::sweep::map::Frame;

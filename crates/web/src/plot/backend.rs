@@ -155,3 +155,13 @@ impl DrawingBackend for FastCanvas {
         Ok((width.ceil() as u32, (size * 1.15).ceil() as u32))
     }
 }
+
+/// A drawing error as text.
+pub fn err<E: std::fmt::Debug>(e: E) -> String {
+    format!("{e:?}")
+}
+
+/// `k` CSS pixels in device pixels.
+pub fn px(k: f64, scale: f64) -> i32 {
+    (k * scale).round() as i32
+}

@@ -13,19 +13,10 @@ use plotters::style::text_anchor::{HPos, Pos, VPos};
 use impedance_core::palette::{self, Rgb};
 
 use super::backend::FastCanvas;
+pub use super::backend::{err, px};
 use super::kind::Axis;
 use super::legend::{self, Entry, Place};
 use super::spec::{symlog_ticks, tick, y_range, ChartSpec};
-
-/// A drawing error as text.
-pub fn err<E: std::fmt::Debug>(e: E) -> String {
-    format!("{e:?}")
-}
-
-/// `k` CSS pixels in device pixels.
-pub fn px(k: f64, scale: f64) -> i32 {
-    (k * scale).round() as i32
-}
 
 /// A line width of `k` CSS pixels in device pixels, at least 1.
 pub fn width(k: f64, scale: f64) -> u32 {

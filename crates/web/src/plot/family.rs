@@ -14,7 +14,7 @@ use super::heatmap::{canvas, nice_step};
 use super::kind::desired_force;
 use super::spec::tick;
 use crate::sweep::cells::short;
-use crate::sweep::driver::{Current, FamilyView};
+use crate::sweep::current::{Current, FamilyView};
 use crate::sweep::family::{column_time, Columns, Signal};
 
 /// The start of the "after the transient" view, s: from here on the arms differ by far less

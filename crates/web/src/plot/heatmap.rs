@@ -15,7 +15,7 @@ use super::backend::FastCanvas;
 use super::draw::{canvas_area, caption_font, err, grid, px, rgb, width, GridText, Ticked};
 use super::legend::{self, Entry, Place};
 use crate::sweep::cells::{short, FailureKind};
-use crate::sweep::driver::Current;
+use crate::sweep::current::Current;
 use crate::sweep::map::{mark, Frame, Shape};
 use crate::sweep::settings::{slider, slider_name, Measure};
 

@@ -6,7 +6,7 @@ use plotters::coord::Shift;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 
-use super::draw::{err, px};
+use super::backend::{err, px};
 
 /// One legend entry.
 pub struct Entry<'a> {

@@ -191,7 +191,7 @@ impl Render {
         };
         self.fit(&c, kind, dpr());
         // Presenter mode draws larger text and thicker lines on the same pixels.
-        let scale = dpr() * crate::live::zoom(self.lab);
+        let scale = dpr() * self.lab.zoom();
         let Some(shown) = self.lab.shown_now() else {
             return draw::placeholder(c, kind.title(), scale);
         };

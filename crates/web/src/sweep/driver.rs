@@ -13,13 +13,14 @@ use std::rc::Rc;
 use std::time::Duration;
 
 use impedance_core::params::path;
-use impedance_core::sweep::{Metric, Sweep};
+use impedance_core::sweep::Metric;
 use impedance_core::Run;
 use leptos::prelude::*;
 use serde_json::Value;
 use wasm_bindgen::JsValue;
 
 use super::cells::{Cell, Cells};
+pub use super::current::{Current, FamilyView};
 use super::dispatch::Dispatch;
 use super::family::{Band, Columns, Signal};
 use super::job::{Job, Spec};
@@ -105,46 +106,6 @@ impl Default for Progress {
             message: None,
         }
     }
-}
-
-/// The view of a Monte Carlo chart.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum FamilyView {
-    /// The whole run.
-    Full,
-    /// From [`family_plot::AFTER_S`] on, where the arms differ by less than the transient.
-    After,
-}
-
-/// The sweep on screen: what was asked and what arrived.
-pub struct Current {
-    /// The sweep's id (its workers' messages carry it).
-    pub id: u64,
-    /// The sweep.
-    pub sweep: Rc<Sweep>,
-    /// Grid or Monte Carlo.
-    pub mode: Mode,
-    /// The settings it was started with.
-    pub settings: Settings,
-    /// The base setup's own metrics, in [`impedance_core::sweep::Metric::ALL`] order (when its
-    /// exact run was on screen at the start).
-    pub base_metrics: Option<Vec<Option<f64>>>,
-    /// The grid's shape (`None` for Monte Carlo).
-    pub shape: Option<Shape>,
-    /// The cells so far.
-    pub cells: Cells,
-    /// Monte Carlo: columns per trace.
-    pub columns: usize,
-    /// Monte Carlo: the envelope of X1 and Fe1 over the runs so far.
-    pub bands: [Band; 2],
-    /// Monte Carlo: the runs drawn as lines (the first [`TRACES_DRAWN`] by index).
-    pub traces: Vec<(u64, [Columns; 2])>,
-    /// Monte Carlo: the base setup's own run, reduced like the others (when it was on screen).
-    pub base: Option<[Columns; 2]>,
-    /// The click on Start, ms (`performance.now()`).
-    pub started: f64,
-    /// The last cell's arrival, ms.
-    pub finished: Option<f64>,
 }
 
 #[derive(Default)]

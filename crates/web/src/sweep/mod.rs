@@ -18,6 +18,7 @@
 //! drawing [`crate::plot::heatmap`] and [`crate::plot::family`].
 
 pub mod cells;
+pub mod current;
 pub mod dispatch;
 pub mod driver;
 pub mod family;

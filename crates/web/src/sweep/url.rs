@@ -15,7 +15,7 @@ use crate::controls::format_number;
 use crate::query::percent_encode;
 
 /// The prefix of every sweep field.
-pub const PREFIX: &str = "sweep.";
+pub const PREFIX: &str = crate::query::SWEEP_SECTION;
 
 /// An axis as URL text: `PATH:START:STOP:COUNT`, or with `log:` before START.
 pub fn axis_text(a: &Axis) -> String {
