@@ -8,10 +8,12 @@ use leptos::prelude::*;
 
 use crate::controls::{format_number, parse_number, SLIDERS};
 use crate::export;
+use crate::lessons::Mode as LabMode;
 use crate::plot::family::level_of;
 use crate::state::use_lab;
 use crate::sweep::cells::{describe, short, stats};
-use crate::sweep::driver::{FamilyView, Phase};
+use crate::sweep::current::FamilyView;
+use crate::sweep::driver::Phase;
 use crate::sweep::family::Signal as Trace;
 use crate::sweep::settings::{
     axis_for, slider, slider_name, Measure, Mode, Settings, MAX_COUNT, MAX_RUNS, MAX_SPREAD,
@@ -220,7 +222,10 @@ pub fn SweepPanel() -> impl IntoView {
     };
     let open = untrack(move || sweeper.in_url.get());
     view! {
-        <details class="group sweep-panel" id="sweep-panel" open=open>
+        // A lab of its own: hidden in hands-on mode (its results are with the runs' plots) and
+        // in presenter mode during a lesson (only the step's controls show).
+        <details class="group sweep-panel" id="sweep-panel" open=open
+            hidden=move || lab.mode.get() == LabMode::HandsOn || !lab.control_shown("sweep")>
             <summary><h2>"Sweep: a map of many runs, or Monte Carlo arms"</h2></summary>
             <div class="row wide">
                 <label for="sweep-mode">"Kind"</label>
