@@ -13,9 +13,11 @@
 //!   `q1` is link 1's angle from `+x`; `q2` is link 2's angle relative to link 1, counter-clockwise
 //!   positive.
 //! - **Vectors**: `[f64; 2]` or `nalgebra::Vector2`, index 0 is `x` (task space) or joint 1.
-//! - **Determinism**: every transcendental function goes through the [`libm`] crate (never `std`'s
-//!   `sin`, `cos`, `exp`, ...), and no `mul_add` is used, so native and wasm32 builds produce the same
-//!   bits. The golden tests check it.
+//! - **Determinism**: every transcendental function goes through [`fastmath`] (the hot loop's
+//!   sincos, tanh and exp: polynomials in `+`, `-`, `*`, `/` only, their accuracy against libm and
+//!   256-bit references asserted by `tests/fastmath.rs`) or the [`libm`] crate (everything else);
+//!   never `std`'s `sin`, `cos`, `exp`, ..., and no `mul_add`, so native and wasm32 builds produce
+//!   the same bits. The golden tests check it on every target.
 //!
 //! ## Where the equations live
 //!
