@@ -4,7 +4,7 @@
 //!
 //! Other parts of the page keep their own fields in the same URL under a prefix of
 //! [`SECTIONS`] (the sweep: [`crate::sweep::url`]): [`read`] leaves them to their reader, and
-//! [`write`] appends the text they last gave [`set_section`], so that the page's one URL holds
+//! [`write()`] appends the text they last gave [`set_section`], so that the page's one URL holds
 //! them all whoever writes it.
 
 use std::cell::RefCell;
@@ -24,7 +24,7 @@ thread_local! {
 }
 
 /// Sets the query text of the section `prefix` (without a leading `&`; empty: none), appended by
-/// [`write`] from now on.
+/// [`write()`] from now on.
 pub fn set_section(prefix: &'static str, text: String) {
     SECTION_TEXT.with(|s| {
         let mut s = s.borrow_mut();

@@ -1,7 +1,7 @@
 //! The sweep in the page: its state, given to the components through Leptos context
 //! ([`Sweeper::provide`], [`use_sweeper`]), and its driving: [`Sweeper::start`] hands the cells
 //! to the pool of workers ([`crate::pool`]) as [`super::dispatch`] says, each answer becomes a
-//! cell ([`Sweeper::on_answer`]) and the canvases are drawn once per frame while cells arrive;
+//! cell (`Sweeper::on_answer`) and the canvases are drawn once per frame while cells arrive;
 //! [`Sweeper::cancel`] terminates the workers; [`Sweeper::load`] puts a cell's setup in the main
 //! view through the runner, as a slider would.
 //!
