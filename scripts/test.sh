@@ -170,6 +170,15 @@ stage_wasm_chromium() {
 stage_readme() {
     cargo build --release -p impedance-lab
     "$TARGET_DIR/release/impedance-lab" reproduce --out "$WORK/reproduce" --check-readme README.md
+    # Every local file README links to or shows exists.
+    local missing=0 f
+    while IFS= read -r f; do
+        if [ ! -e "$f" ]; then
+            echo "error: README.md links to $f, which does not exist" >&2
+            missing=1
+        fi
+    done < <(grep -oE '\]\([^)#:]+\)' README.md | sed -E 's/^\]\(//; s/\)$//' | sort -u)
+    return "$missing"
 }
 
 stage_web_build() {

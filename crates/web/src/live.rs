@@ -437,8 +437,8 @@ impl Live {
                 label(
                     &ctx,
                     &format!("wall x_w = {} m", p.wall.position),
-                    // Low on the canvas: the key takes the top.
-                    [x + 6.0, h - 30.0 * z],
+                    // Low on the canvas, above the tick labels: the key takes the top.
+                    [x + 6.0, h - 52.0 * z],
                     palette::LIMIT,
                     14.0 * z,
                 );
