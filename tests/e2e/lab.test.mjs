@@ -334,10 +334,12 @@ test('the lessons: a list of at least six; every step loads, highlights its plot
         const reveal = Object.entries(info.reveal);
         if (mode === 'runs' && reveal.length > 0) {
           await page.waitForFunction(
-            (pairs) => window.__impedanceLab.idle() && pairs.every(([p, v]) => {
+            // The final run only: a preview of the reveal (a 1 ms step) may diverge where the
+            // exact run does not, so an error counts once nothing is left to compute.
+            (pairs) => window.__impedanceLab.idle() && (pairs.every(([p, v]) => {
               const s = window.__impedanceLab.shownParam(p);
               return s !== null && JSON.stringify(JSON.parse(s)) === JSON.stringify(JSON.parse(v)) || (s !== null && Number(JSON.parse(s)) === Number(JSON.parse(v)));
-            }) || /Divergence/.test(document.querySelector('#error').textContent),
+            }) || /Divergence/.test(document.querySelector('#error').textContent)),
             reveal,
             { timeout: T_RUN },
           );
