@@ -170,17 +170,7 @@ impl Links {
 /// The inverse of a 2 x 2 matrix by its closed form, `None` when the determinant is zero or not
 /// finite. Written out so that the operations (and so the bits) are fixed on every target.
 pub fn inverse2(m: &Matrix2<f64>) -> Option<Matrix2<f64>> {
-    let det = m[(0, 0)] * m[(1, 1)] - m[(0, 1)] * m[(1, 0)];
-    if det == 0.0 || !det.is_finite() {
-        return None;
-    }
-    let inv = 1.0 / det;
-    Some(Matrix2::new(
-        m[(1, 1)] * inv,
-        -m[(0, 1)] * inv,
-        -m[(1, 0)] * inv,
-        m[(0, 0)] * inv,
-    ))
+    inverse_from_det(m, m[(0, 0)] * m[(1, 1)] - m[(0, 1)] * m[(1, 0)])
 }
 
 /// The inverse of a 2 x 2 matrix whose determinant `det` is known (`J`, with

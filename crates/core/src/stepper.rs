@@ -339,6 +339,10 @@ impl Stepper {
     }
 
     /// The sampled loop of MODEL.md Section 13: a tick when one is due, then RK4 under the hold.
+    ///
+    /// Its RK4 step is written out as in [`Stepper::run_continuous`], on purpose: one shared step
+    /// taking the stage as a closure stopped the stage being inlined, 191.7 M instructions a
+    /// paper-3 run against 172.3 M (callgrind, `examples/runs paper-3 1`).
     fn run_sampled<E: ExternalForce>(
         &mut self,
         end: u64,
