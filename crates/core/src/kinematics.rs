@@ -189,11 +189,17 @@ pub fn inverse_from_det(m: &Matrix2<f64>, det: f64) -> Option<Matrix2<f64>> {
     ))
 }
 
-/// Euclidean norm through `libm::sqrt`.
+/// Euclidean norm, the sum of squares in index order and its square root.
+///
+/// The root is `f64::sqrt`, IEEE 754's correctly rounded square root on every target (x86's
+/// `sqrtsd`, wasm's `f64.sqrt`), so the same bits as `libm::sqrt`, which on x86 is an inline-asm
+/// `sqrtsd` that the compiler cannot schedule and that, legacy-encoded inside AVX code, cost a
+/// five-fold slowdown of the whole loop.
+#[inline(always)]
 pub fn norm<const N: usize>(v: &nalgebra::SVector<f64, N>) -> f64 {
     let mut s = 0.0;
     for x in v.iter() {
         s += x * x;
     }
-    libm::sqrt(s)
+    s.sqrt()
 }
