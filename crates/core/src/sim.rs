@@ -279,7 +279,12 @@ impl ClosedLoop {
 
     /// One evaluation of the continuous-time loop (the controller at this stage, from perfect
     /// measurements) with the time terms computed beforehand.
-    #[inline(always)]
+    ///
+    /// Inlined into the RK4 step natively; called on wasm32, where V8's code for the step with
+    /// four inlined copies ran a paper-3 run 20 % slower (Node 20, `web/tools/speed-ratio.mjs`:
+    /// 25.1 ms against 20.0 ms, medians of 10 rounds).
+    #[cfg_attr(not(target_arch = "wasm32"), inline(always))]
+    #[cfg_attr(target_arch = "wasm32", inline(never))]
     pub fn eval_at<E: ExternalForce>(
         &self,
         tt: &TimeTerms,
@@ -334,8 +339,10 @@ impl ClosedLoop {
 
     /// One evaluation of the sampled loop between ticks: the plant under the held torque and the
     /// true `Fe` of this stage, the filter (14) driven by the held `Fe_m`, `phi^` by the held
-    /// `phi^_dot` (MODEL.md Section 13).
-    #[inline(always)]
+    /// `phi^_dot` (MODEL.md Section 13). Inlined natively, called on wasm32, as
+    /// [`ClosedLoop::eval_at`].
+    #[cfg_attr(not(target_arch = "wasm32"), inline(always))]
+    #[cfg_attr(target_arch = "wasm32", inline(never))]
     pub fn eval_held<E: ExternalForce>(
         &self,
         tt: &TimeTerms,
@@ -458,7 +465,27 @@ pub(crate) fn axpy(s: &State, h: f64, k: &State) -> State {
 /// The divergence check after each step: a state that is not finite, a joint speed above
 /// [`DIVERGED_SPEED`] or a filter offset above [`DIVERGED_OFFSET`] ends the run, saying what and
 /// when.
+#[inline(always)]
 pub(crate) fn check(t: f64, s: &State) -> Result<(), SimError> {
+    // The common case in a few compares: `!(a <= limit)` is also true for a NaN. Infinities are
+    // caught by the sum (an infinite or NaN entry makes it NaN or infinite).
+    let sum = s.iter().fold(0.0, |acc, v| acc + v);
+    let fine = sum.is_finite()
+        && libm::fabs(s[2]) <= DIVERGED_SPEED
+        && libm::fabs(s[3]) <= DIVERGED_SPEED
+        && libm::fabs(s[4]) <= DIVERGED_OFFSET
+        && libm::fabs(s[5]) <= DIVERGED_OFFSET;
+    if fine {
+        Ok(())
+    } else {
+        diverged(t, s)
+    }
+}
+
+/// What [`check`] found wrong (out of line: the step loop never gets here but once).
+#[cold]
+#[inline(never)]
+fn diverged(t: f64, s: &State) -> Result<(), SimError> {
     if let Some(i) = s.iter().position(|v| !v.is_finite()) {
         const NAMES: [&str; STATE_LEN] = [
             "q1", "q2", "qd1", "qd2", "y1", "y2", "ydot1", "ydot2", "phi1", "phi2",
@@ -501,5 +528,48 @@ pub(crate) fn sample(t: f64, s: &State, o: &Outputs) -> Sample {
         v: o.v,
         eta: o.eta,
         terms: o.terms,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn resting() -> State {
+        [0.3, -1.2, 0.5, -0.5, 0.01, 0.0, 0.1, 0.0, 1.0, 2.0]
+    }
+
+    /// The fast path of `check` and its exact cold path say the same: finite states within the
+    /// limits pass (even one whose entries' sum overflows), and every kind of failure names the
+    /// entry or the quantity.
+    #[test]
+    fn the_divergence_check() {
+        assert_eq!(check(0.5, &resting()), Ok(()));
+        let mut huge = resting();
+        huge[0] = f64::MAX;
+        huge[1] = f64::MAX; // the sum overflows; the angles are finite and not limited
+        assert_eq!(check(0.5, &huge), Ok(()));
+        let what = |s: State| match check(0.25, &s) {
+            Err(SimError::Diverged { t, what }) => {
+                assert_eq!(t, 0.25);
+                what
+            }
+            other => panic!("expected a divergence, got {other:?}"),
+        };
+        for (i, name) in [(0, "q1"), (3, "qd2"), (9, "phi2")] {
+            let mut s = resting();
+            s[i] = f64::NAN;
+            assert_eq!(what(s), format!("{name} is not finite"));
+            s[i] = f64::NEG_INFINITY;
+            assert_eq!(what(s), format!("{name} is not finite"));
+        }
+        let mut fast = resting();
+        fast[3] = -1.5 * DIVERGED_SPEED;
+        assert!(what(fast).starts_with("a joint speed reached 1.500e4"));
+        fast[3] = DIVERGED_SPEED; // at the limit: fine
+        assert_eq!(check(0.25, &fast), Ok(()));
+        let mut far = resting();
+        far[5] = 2.0 * DIVERGED_OFFSET;
+        assert!(what(far).starts_with("the impedance filter offset reached 2.000e3"));
     }
 }
