@@ -196,10 +196,16 @@ impl Runner {
     /// The job: asks for the run of the parameters in force (after the input events of the
     /// same task, so one run answers them all; while a run computes, later ones wait for it).
     fn run_job(self) {
-        let coarse_is_exact = self.lab.params.with_untracked(|p| preview_of(p) == *p);
+        let (coarse_is_exact, steps) = self
+            .lab
+            .params
+            .with_untracked(|p| (preview_of(p) == *p, p.steps()));
         let cmds = self
             .inner
-            .try_update_value(|i| i.scheduler.take_job(coarse_is_exact))
+            .try_update_value(|i| {
+                i.scheduler.set_exact_steps(steps);
+                i.scheduler.take_job(coarse_is_exact)
+            })
             .unwrap_or_default();
         self.execute(cmds);
     }

@@ -6,9 +6,12 @@
 //! already waiting is applied first and one run serves them all. The job asks for a run of the
 //! newest generation:
 //!
-//! - **live**: the exact run (the scenario's step) at once, when the last exact run took at most
-//!   [`LIVE_BUDGET_MS`] to simulate (measured per run: the page follows the slider with exact
-//!   runs while they fit in two frames, and falls back to previews when they stop fitting);
+//! - **live**: the exact run (the scenario's step) at once, when it is predicted to simulate
+//!   within [`LIVE_BUDGET_MS`] ([`Scheduler::live`]: its steps times the cheapest cost per step
+//!   of the last [`LIVE_WINDOW`] exact runs, so that runs slowed by previews drawn beside them,
+//!   or by the JIT's first runs, do not drop a whole drag to previews, and parameters with more
+//!   steps fall back at once): the page follows the slider with exact runs while they fit in
+//!   two frames, and falls back to previews when they stop fitting;
 //! - **preview** otherwise: a coarse run ([`crate::state::PREVIEW_DT`]), and the exact run after
 //!   [`SETTLE_MS`] of quiet, or at once when the control comes to rest.
 //!
@@ -34,11 +37,17 @@ use std::collections::VecDeque;
 /// preview, the drawing of every canvas and the URL), ms.
 pub const SETTLE_MS: u32 = 150;
 
-/// The exact run is computed live while the slider moves when the last exact run's simulation
-/// took at most this long, ms. Two frames (33 ms) from an input to its redraw leave this much for
-/// the simulation once the message to and from the worker and the drawing of the canvases on
-/// screen (4 to 6 ms) are paid.
-pub const LIVE_BUDGET_MS: f64 = 25.0;
+/// The exact run is computed live while the slider moves when it is predicted to simulate within
+/// this long, ms: two frames. Its redraw adds 4 to 8 ms, so an input waits about 40 ms for its
+/// exact run; on this project's 2-core machine that is no slower than the 1 ms-step preview it
+/// replaces (a preview's first answer is at p95 45 to 60 ms there, where the preview competes
+/// with its own redraws for the cores), and the exact run is what the user came for. 25 ms held
+/// the page in previews: an exact run computed beside the page's drawing takes 20 to 44 ms where
+/// it takes 18 to 20 ms alone (`web/tools/latency.mjs`, Chromium, paper-3).
+pub const LIVE_BUDGET_MS: f64 = 33.0;
+
+/// How many of the last exact runs [`Scheduler::live`] takes the cheapest cost per step of.
+pub const LIVE_WINDOW: usize = 5;
 
 /// A parameter generation.
 pub type Generation = u64;
@@ -139,8 +148,13 @@ pub struct Scheduler {
     pending: VecDeque<(Generation, f64, bool)>,
     /// What the screen shows; `None` before the first answer.
     screen: Option<Screen>,
-    /// The last exact run's simulation time, ms.
-    exact_ms: Option<f64>,
+    /// The last exact runs' simulation times per step, ms, oldest first (at most
+    /// [`LIVE_WINDOW`]).
+    exact_ms: VecDeque<f64>,
+    /// The steps of the exact run of the parameters in force ([`Scheduler::set_exact_steps`]).
+    exact_steps: u64,
+    /// The steps of the exact run of the parameters when the running request was sent.
+    running_steps: u64,
     /// The last request id given.
     last_id: u64,
 }
@@ -195,10 +209,29 @@ impl Scheduler {
         out
     }
 
-    /// Whether the exact run is computed at once while the control moves (see
-    /// [`LIVE_BUDGET_MS`]).
+    /// The steps of the exact run of the parameters in force (`duration / dt`), for
+    /// [`Scheduler::live`]'s prediction; 1 until set (a cost per run, as in most tests).
+    pub fn set_exact_steps(&mut self, steps: u64) {
+        self.exact_steps = steps;
+    }
+
+    /// Whether the exact run is computed at once while the control moves: its steps times the
+    /// cheapest simulation time per step of the last [`LIVE_WINDOW`] exact runs is at most
+    /// [`LIVE_BUDGET_MS`]. The cheapest, not the last: an exact run computed while previews are
+    /// drawn beside it on two cores, or among the JIT's first, takes up to twice its time, and
+    /// would hold the page in previews (which slow the exact runs down) for good. `false`
+    /// before any exact run.
     pub fn live(&self) -> bool {
-        self.exact_ms.is_some_and(|ms| ms <= LIVE_BUDGET_MS)
+        let cheapest = self.exact_ms.iter().copied().fold(f64::INFINITY, f64::min);
+        cheapest * self.exact_steps.max(1) as f64 <= LIVE_BUDGET_MS
+    }
+
+    /// Keeps an exact run's simulation time for [`Scheduler::live`].
+    fn record_exact(&mut self, ms: f64, steps: u64) {
+        if self.exact_ms.len() == LIVE_WINDOW {
+            self.exact_ms.pop_front();
+        }
+        self.exact_ms.push_back(ms / steps.max(1) as f64);
     }
 
     /// The queued job task runs: asks for the run of the newest parameters. `coarse_is_exact`
@@ -222,6 +255,7 @@ impl Scheduler {
         };
         if self.running.is_none() {
             self.running = Some(req);
+            self.running_steps = self.exact_steps;
             vec![Command::Send(req)]
         } else {
             self.waiting = Some(req);
@@ -239,13 +273,14 @@ impl Scheduler {
         self.running = None;
         let mut out = Vec::new();
         if req.exact && ok {
-            self.exact_ms = Some(sim_ms);
+            self.record_exact(sim_ms, self.running_steps);
         }
         if let Some(next) = self.waiting.take() {
             // A waiting request made stale by newer input is not sent: the newer input's
             // queued job asks again.
             if next.generation == self.newest {
                 self.running = Some(next);
+                self.running_steps = self.exact_steps;
                 out.push(Command::Send(next));
             }
         }
@@ -438,6 +473,56 @@ mod tests {
         assert!(!s.idle());
         assert_eq!(s.timer_fired(), vec![WriteUrl, DrawAll]);
         assert!(s.idle());
+    }
+
+    /// Slow exact runs do not end the live mode while one of the last five was fast; five slow
+    /// ones do; the prediction scales with the steps of the parameters in force.
+    #[test]
+    fn the_live_mode_predicts_from_the_cheapest_recent_exact_run_per_step() {
+        let budget = LIVE_BUDGET_MS;
+        let mut s = settled(0.5 * budget);
+        assert!(s.live());
+        let steps = 50_000;
+        s.set_exact_steps(steps);
+        assert!(!s.live(), "that time was for a run of one step");
+        let live_after = |s: &mut Scheduler, ms: f64| {
+            s.record_exact(ms, steps);
+            s.live()
+        };
+        assert!(live_after(&mut s, 0.9 * budget));
+        for slow in [1.6, 1.4, 2.4, 1.2] {
+            assert!(
+                live_after(&mut s, slow * budget),
+                "0.9 of it is one of the last five"
+            );
+        }
+        assert!(
+            !live_after(&mut s, 1.05 * budget),
+            "the last five all over the budget"
+        );
+        assert!(live_after(&mut s, budget));
+        s.set_exact_steps(2 * steps);
+        assert!(!s.live(), "twice the steps: twice the budget predicted");
+        s.set_exact_steps(steps / 2);
+        assert!(s.live());
+    }
+
+    /// An exact run's cost is per step of the parameters it was sent with, even when the
+    /// parameters in force changed while it computed.
+    #[test]
+    fn an_exact_runs_cost_is_per_step_of_the_run_sent() {
+        let mut s = settled(1e-4); // a run of "one step": 1e-4 ms a step
+        s.set_exact_steps(50_000);
+        assert!(s.live(), "5 ms predicted");
+        assert_eq!(s.edit(true, true, Some(10.0)), vec![WriteUrl, QueueJob]);
+        assert_eq!(s.take_job(false), vec![Send(req(3, 2, true))]);
+        s.set_exact_steps(500_000); // dt / 10 while the run computes
+        s.answered(3, true, 10.0);
+        // 10 ms for the 50,000 steps sent (2e-4 a step; 1e-4 is still the cheapest): 50 ms
+        // predicted for 500,000. Taken per step of the parameters in force, it would be 2e-5.
+        assert!(!s.live());
+        s.set_exact_steps(50_000);
+        assert!(s.live());
     }
 
     #[test]

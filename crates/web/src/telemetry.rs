@@ -16,7 +16,7 @@
 //! | `plotMs` | object | each canvas's last drawing time, ms, by plot name (updated with every redraw) |
 //! | `latencies` | number[] | per preview that answers input no preview answered yet: ms from the earliest such input event to its canvases on screen drawn |
 //! | `exactLatencies` | number[] | per exact run that answers input: ms from the earliest input event it answers (whether a preview answered it first or not) to its canvases on screen drawn |
-//! | `live` | bool | the last finished run was computed while the exact runs are live: the last exact run's simulation took at most [`crate::scheduler::LIVE_BUDGET_MS`], so a moving slider gets exact runs, not previews |
+//! | `live` | bool | the last finished run was computed while the exact runs are live ([`crate::scheduler::Scheduler::live`]: the exact run is predicted to simulate within [`crate::scheduler::LIVE_BUDGET_MS`], from the cheapest cost per step of the last five), so a moving slider gets exact runs, not previews |
 //! | `refineMs` | number[] | per exact run: its simulation plus drawing time, ms |
 //! | `idle()` | function → bool | nothing queued, armed, computing or left to draw, and the URL written: the page shows the final run of its parameters on every canvas |
 //! | `shownParam(path)` | function → string or null | the value (JSON text) at a dotted path of the parameters of the run on screen; `null` before a run or for an unknown path |
