@@ -219,11 +219,16 @@ impl Scheduler {
     /// cheapest simulation time per step of the last [`LIVE_WINDOW`] exact runs is at most
     /// [`LIVE_BUDGET_MS`]. The cheapest, not the last: an exact run computed while previews are
     /// drawn beside it on two cores, or among the JIT's first, takes up to twice its time, and
-    /// would hold the page in previews (which slow the exact runs down) for good. `false`
-    /// before any exact run.
+    /// would hold the page in previews (which slow the exact runs down) for good. While fewer
+    /// than [`LIVE_WINDOW`] exact runs are measured (the first after the page opens run in
+    /// code the JIT has not optimised yet), a prediction within twice the budget counts too:
+    /// the live runs measure the machine, and five over the budget end it. `false` before any
+    /// exact run.
     pub fn live(&self) -> bool {
         let cheapest = self.exact_ms.iter().copied().fold(f64::INFINITY, f64::min);
-        cheapest * self.exact_steps.max(1) as f64 <= LIVE_BUDGET_MS
+        let predicted = cheapest * self.exact_steps.max(1) as f64;
+        predicted <= LIVE_BUDGET_MS
+            || (self.exact_ms.len() < LIVE_WINDOW && predicted <= 2.0 * LIVE_BUDGET_MS)
     }
 
     /// Keeps an exact run's simulation time for [`Scheduler::live`].
@@ -507,6 +512,25 @@ mod tests {
         assert!(s.live());
     }
 
+    /// The first exact runs over the budget but within twice it keep the live mode while they
+    /// measure the machine; five such runs end it.
+    #[test]
+    fn the_first_exact_runs_measure_the_machine_live() {
+        let slow = 1.5 * LIVE_BUDGET_MS;
+        let mut s = settled(slow);
+        assert!(s.live(), "one run measured");
+        for _ in 0..3 {
+            s.record_exact(slow, 1);
+            assert!(s.live(), "fewer than five");
+        }
+        s.record_exact(slow, 1);
+        assert!(!s.live(), "five over the budget");
+        assert!(
+            !settled(2.0 * LIVE_BUDGET_MS + 0.1).live(),
+            "beyond twice: previews at once"
+        );
+    }
+
     /// An exact run's cost is per step of the parameters it was sent with, even when the
     /// parameters in force changed while it computed.
     #[test]
@@ -516,10 +540,10 @@ mod tests {
         assert!(s.live(), "5 ms predicted");
         assert_eq!(s.edit(true, true, Some(10.0)), vec![WriteUrl, QueueJob]);
         assert_eq!(s.take_job(false), vec![Send(req(3, 2, true))]);
-        s.set_exact_steps(500_000); // dt / 10 while the run computes
+        s.set_exact_steps(1_000_000); // dt / 20 while the run computes
         s.answered(3, true, 10.0);
-        // 10 ms for the 50,000 steps sent (2e-4 a step; 1e-4 is still the cheapest): 50 ms
-        // predicted for 500,000. Taken per step of the parameters in force, it would be 2e-5.
+        // 10 ms for the 50,000 steps sent (2e-4 a step; 1e-4 is still the cheapest): 100 ms
+        // predicted for 1,000,000. Taken per step of the parameters in force, it would be 1e-5.
         assert!(!s.live());
         s.set_exact_steps(50_000);
         assert!(s.live());
@@ -527,7 +551,7 @@ mod tests {
 
     #[test]
     fn a_slow_exact_run_falls_back_to_a_preview_and_the_exact_run_after_quiet() {
-        let mut s = settled(LIVE_BUDGET_MS + 0.1);
+        let mut s = settled(2.0 * LIVE_BUDGET_MS + 0.1);
         assert!(!s.live());
         s.edit(true, false, Some(10.0));
         assert_eq!(s.take_job(false), vec![Send(req(3, 2, false))]);
