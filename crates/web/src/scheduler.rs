@@ -682,14 +682,16 @@ mod tests {
     fn a_change_made_in_one_go_is_drawn_on_every_canvas_at_once() {
         for exact_ms in [10.0, 100.0] {
             let mut s = settled(exact_ms);
+            let live = s.live();
+            assert_eq!(live, exact_ms == 10.0);
             assert_eq!(s.edit(true, true, Some(1.0)), vec![WriteUrl, QueueJob]);
             let first = s.take_job(false);
-            if exact_ms > LIVE_BUDGET_MS {
+            if !live {
                 assert_eq!(first, vec![Send(req(3, 2, false))]);
                 assert_eq!(s.answered(3, true, 2.0).1, vec![ArmTimer { delay_ms: 0 }]);
                 assert_eq!(s.timer_fired(), vec![WriteUrl, Send(req(4, 2, true))]);
             }
-            let id = if exact_ms > LIVE_BUDGET_MS { 4 } else { 3 };
+            let id = if live { 3 } else { 4 };
             assert_eq!(
                 s.answered(id, true, exact_ms),
                 (show(Scope::All, Some(1.0)), vec![WriteUrl])
