@@ -13,7 +13,9 @@
 #   ITERATE=1 bash scripts/mutants.sh              # only what the last run did not catch
 #
 # Environment: MODULES (names below), SHARD (k/n), TIMEOUT (s per mutant's tests, default
-# 300), JOBS (default 1: the machine is shared), OUT (default target/mutants), ITERATE, and
+# 300), JOBS (default 1: the machine is shared), OUT (default target/mutants), ITERATE,
+# TESTS="metrics golden" to run only the library's unit tests and these integration tests of
+# the package per mutant (faster; the score is then a lower bound of the full suite's), and
 # IN_PLACE=1 to mutate this tree itself instead of a copy (faster: no fresh build per module;
 # only in a throwaway copy of the repository, as an interrupted run can leave a mutant behind).
 # The machine is shared: everything runs under `nice -n 19`.
@@ -65,7 +67,12 @@ for m in $MODULES; do
     if [ -n "${IN_PLACE:-}" ]; then args+=(--in-place); else args+=(--jobs "$JOBS"); fi
     [ -n "${SHARD:-}" ] && args+=(--shard "$SHARD")
     [ -n "${ITERATE:-}" ] && args+=(--iterate)
-    [ -n "${test_args:-}" ] && args+=(-- "$test_args")
+    # Target selection goes to cargo (`cargo test --lib`), not to the test binaries.
+    [ -n "${test_args:-}" ] && args+=(--cargo-test-arg="$test_args")
+    if [ -n "${TESTS:-}" ] && [ "$pkg" = impedance-core ]; then
+        args+=(--cargo-test-arg=--lib)
+        for t in $TESTS; do args+=(--cargo-test-arg="--test=$t"); done
+    fi
     echo "== $m: cargo ${args[*]}"
     t0=$SECONDS
     # cargo-mutants exits non-zero when a mutant survives: the counts below say how many.
