@@ -553,6 +553,9 @@ impl From<ControlError> for EvalError {
     fn from(e: ControlError) -> EvalError {
         match e {
             ControlError::Singular { det } => EvalError::Singular { det },
+            ControlError::SingularTask => {
+                EvalError::Controller("the law found the pose singular for its task".into())
+            }
             ControlError::Failed(message) => EvalError::Controller(message),
         }
     }

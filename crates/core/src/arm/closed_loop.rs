@@ -7,15 +7,19 @@
 //! `M qdd = tau - C qd - G - Fv qd - Fc tanh(qd / v_s) - Td - J^T Fe` with the plant's `p` (the
 //! URDF's plus the payload).
 
-use nalgebra::{Matrix3, Vector3};
+use std::sync::Arc;
 
-use super::controller::{ArmControl, ArmController, Estimate, Observation, Robust};
+use nalgebra::{DMatrix, DVector, Matrix3, Vector3};
+
 use super::params::{
     ArmControllerParams, ArmEstimateParams, ArmParams, ArmPlantParams, PlaneParams, Task,
     TorqueLimit,
 };
-use super::task::{orientation_error, TaskError};
+use super::task::orientation_error;
 use super::ArmError;
+use crate::control::{
+    Command, ControlError, Controller, Observation, Serial, SerialModel, SerialPose, SerialRobust,
+};
 use crate::multibody::linalg::{cholesky, cholesky_solve};
 use crate::multibody::{Data, Model, ModelOptions, SHIPPED};
 use crate::params::ForceMap;
@@ -53,12 +57,14 @@ impl ArmExternal {
 }
 
 /// Why one evaluation failed.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq)]
 pub enum ArmEvalError {
     /// The task Jacobian is singular.
     Singular,
     /// The plant's `M` is not positive definite.
     InertiaSingular,
+    /// The control law failed (a law from outside: what it said).
+    Controller(String),
 }
 
 /// What one evaluation yields besides the derivative: what is recorded.
@@ -78,21 +84,41 @@ pub struct ArmOutputs {
     pub fe: [f64; 3],
     /// The tool's velocity, m/s.
     pub xdot: [f64; 3],
-    /// The controller's output.
-    pub control: ArmControl,
+    /// The controller's command (its torque after the actuator's clamp, its terms before).
+    pub control: Command<Serial>,
+}
+
+/// The observation's vectors and matrices, kept between evaluations so that building an
+/// observation allocates nothing (they are moved into it and back).
+#[derive(Clone, Debug)]
+struct ObsBuffers {
+    q: DVector<f64>,
+    qd: DVector<f64>,
+    task: [DVector<f64>; 9],
+    j: DMatrix<f64>,
+    jdot: DMatrix<f64>,
+}
+
+fn take<T: Clone>(slot: &mut T, empty: &T) -> T {
+    std::mem::replace(slot, empty.clone())
 }
 
 /// The closed loop of a URDF arm, set up once.
 pub struct ArmLoop {
     params: ArmParams,
-    model: Model,
+    model: Arc<Model>,
     data: Data,
     p_plant: Vec<f64>,
-    p_hat: Vec<f64>,
+    /// The controller's model: the arm with `p^`.
+    estimate: SerialModel,
     task: Task,
     m: usize,
     rows: [usize; 6],
-    controller: Box<dyn ArmController + Send + Sync>,
+    /// The built-in law of `controller.kind`.
+    builtin: SerialRobust,
+    /// A law from outside, in place of the built-in one.
+    custom: Option<Arc<dyn Controller<Serial>>>,
+    bufs: ObsBuffers,
     viscous: Vec<f64>,
     coulomb: Vec<f64>,
     disturbance: Vec<f64>,
@@ -104,8 +130,6 @@ pub struct ArmLoop {
     q0: Vec<f64>,
     q_rest: Vec<f64>,
     // Workspace.
-    jt: Vec<f64>,
-    jdt: Vec<f64>,
     jlin: Vec<f64>,
     h: Vec<f64>,
     zeros: Vec<f64>,
@@ -348,13 +372,10 @@ impl ArmLoop {
             }
             None => q0.clone(),
         };
-        let controller = Box::new(Robust::new(
-            &params.controller,
-            &q_rest,
-            r.singular_threshold,
-            limits.clone(),
-        ));
+        let builtin = SerialRobust::new(&params.controller, &q_rest, r.singular_threshold);
         let pl = &params.plant;
+        let model = Arc::new(model);
+        let dv = |k: usize| DVector::zeros(k);
         Ok(ArmLoop {
             viscous: per_joint(&pl.viscous, n, "plant.viscous")?,
             coulomb: per_joint(&pl.coulomb, n, "plant.coulomb")?,
@@ -363,19 +384,25 @@ impl ArmLoop {
             params: params.clone(),
             data,
             p_plant,
-            p_hat,
+            estimate: SerialModel::new(model.clone(), &p_hat),
             task,
             m,
             rows,
-            controller,
+            builtin,
+            custom: None,
+            bufs: ObsBuffers {
+                q: dv(n),
+                qd: dv(n),
+                task: std::array::from_fn(|_| dv(3)),
+                j: DMatrix::zeros(6, n),
+                jdot: DMatrix::zeros(6, n),
+            },
             r_d,
             center,
             normal,
             limits,
             q0,
             q_rest,
-            jt: vec![0.0; 6 * n],
-            jdt: vec![0.0; 6 * n],
             jlin: vec![0.0; 3 * n],
             h: vec![0.0; n],
             zeros: vec![0.0; n],
@@ -388,7 +415,7 @@ impl ArmLoop {
                 e_o: [0.0; 3],
                 fe: [0.0; 3],
                 xdot: [0.0; 3],
-                control: ArmControl::new(n),
+                control: Command::torque(dv(n)),
             },
             model,
         })
@@ -411,20 +438,32 @@ impl ArmLoop {
 
     /// The controller's `p^`.
     pub fn p_hat(&self) -> &[f64] {
-        &self.p_hat
+        self.estimate.p_hat()
+    }
+
+    /// The controller's model: the arm with `p^` ([`crate::control::Dynamics`]).
+    pub fn estimate(&self) -> &SerialModel {
+        &self.estimate
+    }
+
+    /// Runs the control law `law` in place of the built-in one of `controller.kind`
+    /// ([`crate::control`]): the plant, the environment, the filter, the actuator's clamp and
+    /// the recording stay the loop's. It stays through [`ArmLoop::set_params`].
+    pub fn set_law(&mut self, law: Arc<dyn Controller<Serial>>) {
+        self.custom = Some(law);
     }
 
     /// Replaces the controller's `p^` (10 n entries; for an estimate from a second URDF of the
     /// same chain, docs/model.md §18).
     pub fn set_p_hat(&mut self, p_hat: &[f64]) -> Result<(), ArmError> {
-        if p_hat.len() != self.p_hat.len() {
+        let want = self.estimate.p_hat().len();
+        if p_hat.len() != want {
             return Err(ArmError::Setup(format!(
-                "p^ has {} entries; the arm needs {}",
+                "p^ has {} entries; the arm needs {want}",
                 p_hat.len(),
-                self.p_hat.len()
             )));
         }
-        self.p_hat.copy_from_slice(p_hat);
+        self.estimate = SerialModel::new(self.model.clone(), p_hat);
         Ok(())
     }
 
@@ -448,12 +487,11 @@ impl ArmLoop {
         let viscous = per_joint(&pl.viscous, n, "plant.viscous")?;
         let coulomb = per_joint(&pl.coulomb, n, "plant.coulomb")?;
         let disturbance = per_joint(&pl.disturbance, n, "plant.disturbance")?;
-        self.controller = Box::new(Robust::new(
+        self.builtin = SerialRobust::new(
             &params.controller,
             &self.q_rest,
             params.robot.singular_threshold,
-            limits.clone(),
-        ));
+        );
         self.limits = limits;
         self.viscous = viscous;
         self.coulomb = coulomb;
@@ -557,61 +595,116 @@ impl ArmLoop {
                 (fe[i] - imp.force_reference[i] - imp.damping[i] * yd[i] - imp.stiffness[i] * y[i])
                     / imp.mass[i];
         }
-        let mut e = [0.0; 6];
-        let mut e_dot = [0.0; 6];
-        let mut xt_dot = [0.0; 6];
-        let mut xt_ddot = [0.0; 6];
+        let mut e = [0.0; 3];
+        let mut xt_dot = [0.0; 3];
+        let mut xt_ddot = [0.0; 3];
         let mut xt = [0.0; 3];
         for i in 0..3 {
             xt[i] = des[0][i] - y[i];
             e[i] = xt[i] - p[i];
             xt_dot[i] = des[1][i] - yd[i];
-            e_dot[i] = xt_dot[i] - pdot[i];
             xt_ddot[i] = des[2][i] - ydd[i];
         }
         let (e_o, e_o_dot) = orientation_error(&self.r_d, &Vector3::zeros(), &rot, &w);
-        let m = self.m;
-        // Task rows: translation, then rotation for the pose task.
-        let (mut te, mut ted, mut txd, mut txdd) = ([0.0; 6], [0.0; 6], [0.0; 6], [0.0; 6]);
-        for (k, &r) in self.rows.iter().enumerate().take(m) {
-            if r < 3 {
-                te[k] = e[r];
-                ted[k] = e_dot[r];
-                txd[k] = xt_dot[r];
-                txdd[k] = xt_ddot[r];
-            } else {
-                te[k] = e_o[r - 3];
-                ted[k] = e_o_dot[r - 3];
-            }
-            self.jt[k * n..(k + 1) * n].copy_from_slice(&data.j[r * n..(r + 1) * n]);
-            self.jdt[k * n..(k + 1) * n].copy_from_slice(&data.jdot[r * n..(r + 1) * n]);
-        }
         self.jlin.copy_from_slice(&data.j[..3 * n]);
         let decay = libm::exp(-self.params.controller.beta * t);
+        // The observation, from buffers moved in and back.
+        let b = &mut self.bufs;
+        b.q.copy_from_slice(q);
+        b.qd.copy_from_slice(qd);
+        let vectors = [
+            [p[0], p[1], p[2]],
+            [pdot[0], pdot[1], pdot[2]],
+            des[0],
+            des[1],
+            des[2],
+            xt,
+            xt_dot,
+            xt_ddot,
+            [fe[0], fe[1], fe[2]],
+        ];
+        for (v, x) in b.task.iter_mut().zip(vectors) {
+            v.copy_from_slice(&x);
+        }
+        for i in 0..n {
+            for r in 0..6 {
+                b.j[(r, i)] = data.j[r * n + i];
+                b.jdot[(r, i)] = data.jdot[r * n + i];
+            }
+        }
+        let ev = DVector::zeros(0);
+        let em = DMatrix::zeros(0, 0);
+        let [x0, x1, x2, x3, x4, x5, x6, x7, x8] = &mut b.task;
+        let m3 = |a: &Matrix3<f64>| std::array::from_fn(|i| std::array::from_fn(|k| a[(i, k)]));
         let obs = Observation {
             t,
             decay,
-            q,
-            qd,
-            fe: [fe[0], fe[1], fe[2]],
-            m,
-            j: &self.jt[..m * n],
-            jdot: &self.jdt[..m * n],
-            j_lin: &self.jlin,
-            e: te,
-            e_dot: ted,
-            xt_dot: txd,
-            xt_ddot: txdd,
+            q: take(&mut b.q, &ev),
+            qd: take(&mut b.qd, &ev),
+            x: take(x0, &ev),
+            x_dot: take(x1, &ev),
+            xd: take(x2, &ev),
+            xd_dot: take(x3, &ev),
+            xd_ddot: take(x4, &ev),
+            xt: take(x5, &ev),
+            xt_dot: take(x6, &ev),
+            xt_ddot: take(x7, &ev),
+            fe: take(x8, &ev),
+            j: take(&mut b.j, &em),
+            jdot: take(&mut b.jdot, &em),
+            pose: SerialPose {
+                task: self.task,
+                m: self.m,
+                rows: self.rows,
+                rotation: m3(&rot),
+                rotation_d: m3(&self.r_d),
+                omega: [w[0], w[1], w[2]],
+                e_o: [e_o[0], e_o[1], e_o[2]],
+                e_o_dot: [e_o_dot[0], e_o_dot[1], e_o_dot[2]],
+            },
             phi,
+            model: &self.estimate,
         };
-        let mut est = Estimate {
-            model,
-            data,
-            p_hat: &self.p_hat,
+        let law: &dyn Controller<Serial> = match &self.custom {
+            Some(c) => c.as_ref(),
+            None => &self.builtin,
         };
-        self.controller
-            .control(&obs, &mut est, &mut self.out.control)
-            .map_err(|TaskError::Singular| ArmEvalError::Singular)?;
+        let result = law.control_into(&obs, &mut self.out.control);
+        // The buffers back.
+        b.q = obs.q;
+        b.qd = obs.qd;
+        for (slot, v) in b.task.iter_mut().zip([
+            obs.x,
+            obs.x_dot,
+            obs.xd,
+            obs.xd_dot,
+            obs.xd_ddot,
+            obs.xt,
+            obs.xt_dot,
+            obs.xt_ddot,
+            obs.fe,
+        ]) {
+            *slot = v;
+        }
+        b.j = obs.j;
+        b.jdot = obs.jdot;
+        result.map_err(|e| match e {
+            ControlError::Singular { .. } | ControlError::SingularTask => ArmEvalError::Singular,
+            ControlError::Failed(m) => ArmEvalError::Controller(m),
+        })?;
+        let c = &mut self.out.control;
+        if c.tau.len() != n || !c.tau.iter().all(|x| x.is_finite()) {
+            return Err(ArmEvalError::Controller(format!(
+                "the law's torque {:?} is not {n} finite numbers",
+                c.tau.as_slice()
+            )));
+        }
+        // The actuator's clamp, per joint.
+        for (tau, limit) in c.tau.iter_mut().zip(&self.limits) {
+            if let Some(l) = *limit {
+                *tau = tau.clamp(-l, l);
+            }
+        }
         // The plant (1): M qdd = tau - (C qd + G) - friction - J^T Fe.
         model.crba(data, &self.p_plant);
         self.mchol.copy_from_slice(&data.m);

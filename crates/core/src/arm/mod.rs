@@ -1,14 +1,16 @@
 //! A URDF arm under (47) and (57) (docs/model.md §18): n joints, a 6-D pose, 3-D position or
 //! planar task, the plane wall, a 3-D push. The planar arm of the rest of the crate keeps its own
-//! closed-form code; this module is its n-joint counterpart on [`crate::multibody`].
+//! closed-form code; this module is its n-joint counterpart on [`crate::multibody`]. The control
+//! laws are [`crate::control`]'s, for the arm [`crate::control::Serial`]: the built-in (47) and
+//! (57) ([`crate::control::SerialRobust`]) or any other [`crate::control::Controller`]
+//! ([`ArmLoop::set_law`]).
 //!
 //! | file | what |
 //! |---|---|
 //! | `params.rs` | [`ArmParams`]: names, presets `panda-free`, `panda-table`, `panda-adaptive`, ranges |
 //! | `task.rs` | the pose error and its exact derivative; `qp_dot`, `qp_ddot` by `J^-1` or `J+` (21), (22) |
-//! | `controller.rs` | [`ArmController`], the trait; [`Robust`]: (47) and (57) |
 //! | `ik.rs` | the start by inverse kinematics |
-//! | `closed_loop.rs` | [`ArmLoop`]: the ODE, the environment, the filter (14), the plant (1) |
+//! | `closed_loop.rs` | [`ArmLoop`]: the ODE, the environment, the filter (14), the law, the clamp, the plant (1) |
 //! | `stepper.rs` | [`ArmStepper`]: RK4 in chunks with an external force; [`simulate_arm`] |
 //! | `record.rs` | [`ArmRun`]: samples as rows, the CSV columns, [`ArmMetrics`] |
 //! | `sweep.rs` | [`ArmSweep`]: grid and Monte Carlo plans over the arm's parameters, CSV rows |
@@ -26,7 +28,6 @@
 #![allow(clippy::needless_range_loop)]
 
 mod closed_loop;
-mod controller;
 mod ik;
 mod params;
 mod record;
@@ -35,7 +36,6 @@ mod sweep;
 pub mod task;
 
 pub use closed_loop::{ArmEvalError, ArmExternal, ArmLoop, ArmOutputs, UrdfSource};
-pub use controller::{ArmControl, ArmController, Estimate, Observation, Robust};
 pub use params::*;
 pub use record::{base_width, columns, ArmMetrics, ArmRun};
 pub use stepper::{run_to_end, simulate_arm, ArmStepper};
@@ -73,6 +73,15 @@ pub enum ArmError {
         q: Vec<f64>,
         /// The threshold.
         threshold: f64,
+    },
+    /// The control law failed (a law from outside: it raised, or its torque has the wrong
+    /// shape or is not finite).
+    #[error("the control law failed at t = {t:.4} s: {message}")]
+    Controller {
+        /// Time, s.
+        t: f64,
+        /// What it said.
+        message: String,
     },
     /// The state became non-finite or exploded.
     #[error("the simulation diverged at t = {t:.4} s: {what}")]

@@ -49,12 +49,14 @@ pub(crate) fn push_row(rows: &mut Vec<f64>, t: f64, s: &[f64], lp: &ArmLoop) {
     for v in [o.x, o.xd, o.xt, o.e, o.e_o, o.fe, o.xdot] {
         rows.extend_from_slice(&v);
     }
-    rows.extend_from_slice(&o.control.tau);
-    rows.extend_from_slice(&o.control.s_q);
-    rows.push(o.control.v);
-    rows.push(o.control.eta);
-    for term in &o.control.terms {
-        rows.extend_from_slice(term);
+    let c = &o.control;
+    rows.extend_from_slice(c.tau.as_slice());
+    rows.extend_from_slice(c.s_q.as_slice());
+    rows.push(c.v);
+    rows.push(c.eta);
+    let t = &c.terms;
+    for term in [&t.model, &t.force, &t.gamma, &t.u, &t.u_r] {
+        rows.extend_from_slice(term.as_slice());
     }
 }
 

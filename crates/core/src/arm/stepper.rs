@@ -77,18 +77,7 @@ impl ArmStepper {
     }
 
     fn error(&self, e: ArmEvalError, t: f64) -> ArmError {
-        let n = self.lp.model().n();
-        match e {
-            ArmEvalError::Singular => ArmError::Singular {
-                t,
-                q: self.s[..n].to_vec(),
-                threshold: self.lp.params().robot.singular_threshold,
-            },
-            ArmEvalError::InertiaSingular => ArmError::Diverged {
-                t,
-                what: "the plant's inertia matrix is not positive definite".into(),
-            },
-        }
+        eval_error(e, t, &self.s, self.lp.model().n(), self.lp.params())
     }
 
     /// The sample at the current time, appended to `rows`.
@@ -127,18 +116,8 @@ impl ArmStepper {
         let dt = self.dt;
         let len = self.s.len();
         let n = self.lp.model().n();
-        let threshold = self.lp.params().robot.singular_threshold;
-        let fail = |e: ArmEvalError, t: f64, s: &[f64]| match e {
-            ArmEvalError::Singular => ArmError::Singular {
-                t,
-                q: s[..n].to_vec(),
-                threshold,
-            },
-            ArmEvalError::InertiaSingular => ArmError::Diverged {
-                t,
-                what: "the plant's inertia matrix is not positive definite".into(),
-            },
-        };
+        let params = self.lp.params().clone();
+        let fail = |e: ArmEvalError, t: f64, s: &[f64]| eval_error(e, t, s, n, &params);
         let [k1, k2, k3, k4] = &mut self.ks;
         for _ in 0..steps {
             let t = self.k as f64 * dt;
@@ -176,6 +155,22 @@ impl ArmStepper {
             check(tn, &self.s, n)?;
         }
         Ok(())
+    }
+}
+
+/// The run's error for a failed evaluation at `t` of the state `s`.
+fn eval_error(e: ArmEvalError, t: f64, s: &[f64], n: usize, params: &ArmParams) -> ArmError {
+    match e {
+        ArmEvalError::Singular => ArmError::Singular {
+            t,
+            q: s[..n].to_vec(),
+            threshold: params.robot.singular_threshold,
+        },
+        ArmEvalError::InertiaSingular => ArmError::Diverged {
+            t,
+            what: "the plant's inertia matrix is not positive definite".into(),
+        },
+        ArmEvalError::Controller(message) => ArmError::Controller { t, message },
     }
 }
 

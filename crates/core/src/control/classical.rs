@@ -89,6 +89,8 @@ impl Controller<Planar> for Classical {
             v: 0.0,
             eta: 0.0,
             phi_dot: [0.0; 2],
+            qp_dot: zero,
+            qp_ddot: zero,
             terms,
         })
     }

@@ -5,7 +5,8 @@
 //! The robust controller (47) ([`Robust`], docs/model.md §6), the adaptive robust controller
 //! (57) ([`Adaptive`], docs/model.md §7) and the classical torque-based impedance controller
 //! ([`Classical`], docs/model.md §19) are instances of [`Controller`] for the planar arm
-//! ([`Planar`]); so is a law written outside the crate (a Python callable, a course's
+//! ([`Planar`]) and for a serial arm from a URDF ([`Serial`], docs/model.md §18, where the
+//! n-joint (47) and (57) are [`SerialRobust`]); so is a law written outside the crate (a Python callable, a course's
 //! exercise), given to the loop as [`Law::Custom`]. The plant, the sensors, the sampled loop,
 //! the wall, the push, the recording and the metrics are the loop's and stay the same whatever
 //! the law.
@@ -21,6 +22,7 @@
 //! | `mod.rs` | [`Controller`], [`Arm`], [`Dense`], [`Dynamics`], [`Command`], [`ControlError`], [`Law`] |
 //! | `observation.rs` | [`Observation`]: t, q, qd, X, X_dot, Xd, X~d and derivatives, Fe, J, Jdot, M^, C^, G^ |
 //! | `planar.rs` | [`Planar`]: the two-link arm's types, its pose data and its estimated model |
+//! | `serial.rs` | [`Serial`]: an n-joint arm from a URDF, its pose data and model; [`SerialRobust`]: (47), (57) |
 //! | `robust.rs` | (18)-(28), (34), (39), (47): [`Robust`] |
 //! | `adaptive.rs` | (48)-(57): [`Adaptive`] |
 //! | `classical.rs` | docs/model.md §19: [`Classical`], `J^T (Kd e + Bd edot) + C^ qd + G^` |
@@ -30,6 +32,7 @@ mod classical;
 mod observation;
 mod planar;
 mod robust;
+mod serial;
 
 use std::fmt;
 use std::sync::Arc;
@@ -42,6 +45,7 @@ pub use classical::Classical;
 pub use observation::Observation;
 pub use planar::{Planar, PlanarModel, PlanarPose};
 pub use robust::Robust;
+pub use serial::{Serial, SerialModel, SerialPose, SerialRobust};
 
 use crate::dynamics::Body;
 use crate::params::{ControllerKind, Params};
@@ -149,6 +153,18 @@ pub trait Controller<A: Arm + ?Sized>: Send + Sync {
     /// The command for this instant, or why there is none.
     fn control(&self, obs: &Observation<'_, A>) -> Result<Command<A>, ControlError>;
 
+    /// The command for this instant into `out` (a command of the arm's shape from an earlier
+    /// call), so that a law whose vectors live on the heap (a serial arm's) need allocate
+    /// nothing. By default `out` becomes [`Controller::control`]'s command.
+    fn control_into(
+        &self,
+        obs: &Observation<'_, A>,
+        out: &mut Command<A>,
+    ) -> Result<(), ControlError> {
+        *out = self.control(obs)?;
+        Ok(())
+    }
+
     /// Whether the loop runs the impedance filter (14)-(15) for this law, so that the
     /// observation's `X~d` moves with the force (docs/model.md §4). `false` for a law without
     /// one (the classical controller, §19): `y` stays zero and `X~d = Xd`.
@@ -170,6 +186,10 @@ pub struct Command<A: Arm + ?Sized> {
     pub eta: f64,
     /// `phi^_dot` of (57), integrated by the loop (zero for every other law).
     pub phi_dot: [f64; 2],
+    /// The reference joint velocity `qp_dot` of (21), rad/s (zero for a law that has none).
+    pub qp_dot: A::Joints,
+    /// Its exact time derivative `qp_ddot` of (22), rad/s^2 (zero for a law that has none).
+    pub qp_ddot: A::Joints,
     /// The terms of the torque, before any clamp: (47)'s or the classical controller's, zero
     /// where a law has none ([`Terms`]).
     pub terms: Terms<A::Joints>,
@@ -184,6 +204,8 @@ impl<A: Arm + ?Sized> Command<A> {
             v: 0.0,
             eta: 0.0,
             phi_dot: [0.0; 2],
+            qp_dot: zero.clone(),
+            qp_ddot: zero.clone(),
             terms: Terms {
                 model: zero.clone(),
                 force: zero.clone(),
@@ -206,6 +228,9 @@ pub enum ControlError {
         /// `det J`, m^2.
         det: f64,
     },
+    /// The task Jacobian's smallest singular value is below `robot.singular_threshold` (a
+    /// serial arm, docs/model.md §18.7).
+    SingularTask,
     /// The law failed: what it said (a Python exception, a torque of the wrong shape, ...).
     Failed(String),
 }

@@ -104,6 +104,8 @@ impl Robust {
             v,
             eta,
             phi_dot,
+            qp_dot,
+            qp_ddot,
             terms: Terms {
                 model,
                 force,

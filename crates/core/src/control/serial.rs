@@ -1,0 +1,392 @@
+//! [`Serial`]: a serial arm from a URDF (docs/model.md §18) as a control law sees it, and the
+//! built-in laws (47) and (57) carried to its `n` joints ([`SerialRobust`]).
+//!
+//! The observation's task vectors (`X`, `X_dot`, `Xd`, `X~d` and their derivatives, `Fe`) are
+//! the tool's three translational axes in the world frame; `J` and `Jdot` are the whole 6 x n
+//! geometric Jacobian (linear rows, then angular ones; world frame), and the task (its rows, the
+//! orientation error `e_o = sin(theta) k` and its exact derivative) is in the pose data
+//! ([`SerialPose`]). The estimated model ([`SerialModel`]) holds its own workspace, so that
+//! `M^`, `C^`, `G^` and `W` are computed on demand at the observed `q`.
+//!
+//! ```text
+//! Xp_dot = alpha e + Xt_dot,  Xp_ddot = alpha e' + Xt_ddot                       (18)
+//! qp_dot, qp_ddot from J^-1 or J+ with the null-space posture (arm::task)        (21), (22)
+//! S_q = qp_dot - qd                                                              (23)
+//! tau = W p^ + J^T Fe + gamma M^ S_q + u + u_r                                   (47)
+//! ```
+
+use std::fmt;
+use std::sync::{Arc, Mutex, MutexGuard};
+
+use nalgebra::{DMatrix, DVector};
+
+use super::{Arm, Command, ControlError, Controller, Dynamics, Observation};
+use crate::arm::task::reference_velocity;
+use crate::arm::{ArmControllerParams, Task};
+use crate::multibody::{Data, Model};
+use crate::params::{ControllerKind, ForceMap};
+
+/// A serial arm of `n` joints from a URDF: the task is the pose (6-D), the position (3-D) or
+/// the planar position (2-D) of its tool (docs/model.md §18.6).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Serial;
+
+/// A serial arm's pose data: the task and the orientation of the tool and of its target.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SerialPose {
+    /// The task.
+    pub task: Task,
+    /// Its dimension `m`.
+    pub m: usize,
+    /// The rows of the 6 x n Jacobian that make the task's (the first `m`).
+    pub rows: [usize; 6],
+    /// The tool's rotation `R` in the world frame (row-major).
+    pub rotation: [[f64; 3]; 3],
+    /// The desired rotation `R_d` (held at the start's).
+    pub rotation_d: [[f64; 3]; 3],
+    /// The tool's angular velocity `w`, rad/s (world frame).
+    pub omega: [f64; 3],
+    /// The orientation error `e_o = vee(E - E^T) / 2`, `E = R_d R^T` (`sin(theta) k`).
+    pub e_o: [f64; 3],
+    /// Its exact time derivative.
+    pub e_o_dot: [f64; 3],
+}
+
+impl SerialPose {
+    /// The task error `e` (m entries: `X~d - X` on the task's translational rows, `e_o` on the
+    /// rotational ones), its derivative `e'`, and the target's `X~d_dot`, `X~d_ddot` on the
+    /// task's rows (zero on the rotational ones: the orientation target is held).
+    #[inline(always)]
+    fn task_vectors(&self, obs: &Observation<'_, Serial>) -> [[f64; 6]; 4] {
+        let mut v = [[0.0; 6]; 4];
+        for (k, &r) in self.rows.iter().enumerate().take(self.m) {
+            if r < 3 {
+                v[0][k] = obs.xt[r] - obs.x[r];
+                v[1][k] = obs.xt_dot[r] - obs.x_dot[r];
+                v[2][k] = obs.xt_dot[r];
+                v[3][k] = obs.xt_ddot[r];
+            } else {
+                v[0][k] = self.e_o[r - 3];
+                v[1][k] = self.e_o_dot[r - 3];
+            }
+        }
+        v
+    }
+}
+
+/// The controller's model of a serial arm: the arm, its estimated parameters `p^` (10 n,
+/// docs/model.md §18.3) and a workspace of its own.
+pub struct SerialModel {
+    model: Arc<Model>,
+    p_hat: Arc<[f64]>,
+    data: Mutex<Data>,
+}
+
+impl SerialModel {
+    /// The model of `model` with the parameters `p_hat` (10 n).
+    pub fn new(model: Arc<Model>, p_hat: &[f64]) -> SerialModel {
+        SerialModel {
+            data: Mutex::new(Data::new(&model)),
+            model,
+            p_hat: p_hat.into(),
+        }
+    }
+
+    /// The arm.
+    pub fn model(&self) -> &Model {
+        &self.model
+    }
+
+    /// `p^`.
+    pub fn p_hat(&self) -> &[f64] {
+        &self.p_hat
+    }
+
+    /// The workspace, its kinematics at `q` (`q` has the arm's `n` entries).
+    fn at(&self, q: &[f64]) -> MutexGuard<'_, Data> {
+        let mut d = self.data.lock().unwrap_or_else(|e| e.into_inner());
+        // The length is the arm's by construction of the observation: this cannot fail.
+        let _ = self.model.forward(&mut d, q);
+        d
+    }
+}
+
+impl Clone for SerialModel {
+    fn clone(&self) -> SerialModel {
+        SerialModel::new(self.model.clone(), &self.p_hat)
+    }
+}
+
+impl fmt::Debug for SerialModel {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.debug_struct("SerialModel")
+            .field("robot", &self.model.name)
+            .field("n", &self.model.n())
+            .finish()
+    }
+}
+
+impl Arm for Serial {
+    type Joints = DVector<f64>;
+    type Task = DVector<f64>;
+    type Jacobian = DMatrix<f64>;
+    type Inertia = DMatrix<f64>;
+    type Regressor = DMatrix<f64>;
+    type Parameters = DVector<f64>;
+    type Pose = SerialPose;
+    type Model = SerialModel;
+}
+
+impl Dynamics<Serial> for SerialModel {
+    /// `M^(q)` by CRBA with `p^`.
+    fn mass(&self, _: &SerialPose, q: &DVector<f64>) -> DMatrix<f64> {
+        let n = self.model.n();
+        let mut d = self.at(q.as_slice());
+        self.model.crba(&mut d, &self.p_hat);
+        DMatrix::from_row_slice(n, n, &d.m)
+    }
+
+    /// The Christoffel `C^(q, qd)`, column by column (n passes).
+    fn coriolis(&self, _: &SerialPose, q: &DVector<f64>, qd: &DVector<f64>) -> DMatrix<f64> {
+        let n = self.model.n();
+        let mut c = vec![0.0; n * n];
+        let mut d = self.at(q.as_slice());
+        let _ = self
+            .model
+            .coriolis_matrix(&mut d, &self.p_hat, qd.as_slice(), &mut c);
+        DMatrix::from_row_slice(n, n, &c)
+    }
+
+    /// `G^(q)`.
+    fn gravity(&self, _: &SerialPose, q: &DVector<f64>) -> DVector<f64> {
+        let mut g = DVector::zeros(self.model.n());
+        let mut d = self.at(q.as_slice());
+        let _ = self
+            .model
+            .gravity_torque(&mut d, &self.p_hat, g.as_mut_slice());
+        g
+    }
+
+    /// `W(q, qd, qd_r, qdd_r)` (n x 10 n) of docs/model.md §18.3.
+    fn regressor(
+        &self,
+        _: &SerialPose,
+        q: &DVector<f64>,
+        qd: &DVector<f64>,
+        qd_r: &DVector<f64>,
+        qdd_r: &DVector<f64>,
+    ) -> DMatrix<f64> {
+        let n = self.model.n();
+        let mut d = self.at(q.as_slice());
+        let _ = self
+            .model
+            .regressor(&mut d, qd.as_slice(), qd_r.as_slice(), qdd_r.as_slice());
+        DMatrix::from_row_slice(n, 10 * n, &d.w)
+    }
+
+    fn parameters(&self) -> DVector<f64> {
+        DVector::from_row_slice(&self.p_hat)
+    }
+}
+
+/// The scratch of one evaluation of [`SerialRobust`], sized once.
+#[derive(Clone, Debug)]
+struct Scratch {
+    jt: Vec<f64>,
+    jdt: Vec<f64>,
+    scratch: Vec<f64>,
+    m_hat: Vec<f64>,
+    wts: Vec<f64>,
+}
+
+/// (47), or (57) for the adaptive kind, on a serial arm, with the reference velocity of
+/// docs/model.md §18.7. Its torque is before the actuator's clamp (the loop's).
+pub struct SerialRobust {
+    c: ArmControllerParams,
+    q_rest: Vec<f64>,
+    singular_threshold: f64,
+    scratch: Mutex<Scratch>,
+}
+
+impl Clone for SerialRobust {
+    fn clone(&self) -> SerialRobust {
+        SerialRobust::new(&self.c, &self.q_rest, self.singular_threshold)
+    }
+}
+
+impl fmt::Debug for SerialRobust {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.debug_struct("SerialRobust")
+            .field("controller", &self.c)
+            .field("q_rest", &self.q_rest)
+            .finish()
+    }
+}
+
+fn norm(v: &[f64]) -> f64 {
+    v.iter().map(|x| x * x).sum::<f64>().sqrt()
+}
+
+impl SerialRobust {
+    /// The law of `c` (its kind: robust or adaptive) for `q_rest.len()` joints, with the posture
+    /// `q_rest` and the singular threshold.
+    pub fn new(c: &ArmControllerParams, q_rest: &[f64], singular_threshold: f64) -> SerialRobust {
+        let n = q_rest.len();
+        SerialRobust {
+            c: c.clone(),
+            q_rest: q_rest.to_vec(),
+            singular_threshold,
+            scratch: Mutex::new(Scratch {
+                jt: vec![0.0; 6 * n],
+                jdt: vec![0.0; 6 * n],
+                scratch: vec![0.0; 3 * n],
+                m_hat: vec![0.0; n * n],
+                wts: vec![0.0; 10 * n],
+            }),
+        }
+    }
+}
+
+impl Controller<Serial> for SerialRobust {
+    fn control(&self, obs: &Observation<'_, Serial>) -> Result<Command<Serial>, ControlError> {
+        let mut out = Command::torque(DVector::zeros(obs.q.len()));
+        self.control_into(obs, &mut out)?;
+        Ok(out)
+    }
+
+    fn control_into(
+        &self,
+        o: &Observation<'_, Serial>,
+        out: &mut Command<Serial>,
+    ) -> Result<(), ControlError> {
+        let c = &self.c;
+        let n = o.q.len();
+        let pose = &o.pose;
+        let m = pose.m;
+        let mut guard = self.scratch.lock().unwrap_or_else(|e| e.into_inner());
+        let sc = &mut *guard;
+        // The task's rows of J and Jdot, row-major.
+        for (k, &r) in pose.rows.iter().enumerate().take(m) {
+            for i in 0..n {
+                sc.jt[k * n + i] = o.j[(r, i)];
+                sc.jdt[k * n + i] = o.jdot[(r, i)];
+            }
+        }
+        let [e, e_dot, xt_dot, xt_ddot] = pose.task_vectors(o);
+        // (18)
+        let mut xp_dot = [0.0; 6];
+        let mut xp_ddot = [0.0; 6];
+        for r in 0..m {
+            xp_dot[r] = c.alpha * e[r] + xt_dot[r];
+            xp_ddot[r] = c.alpha * e_dot[r] + xt_ddot[r];
+        }
+        let q = o.q.as_slice();
+        let qd = o.qd.as_slice();
+        // (21), (22), (23)
+        reference_velocity(
+            &sc.jt[..m * n],
+            &sc.jdt[..m * n],
+            m,
+            n,
+            &xp_dot,
+            &xp_ddot,
+            q,
+            qd,
+            &self.q_rest,
+            c.null_stiffness,
+            self.singular_threshold,
+            out.qp_dot.as_mut_slice(),
+            out.qp_ddot.as_mut_slice(),
+            &mut sc.scratch,
+        )
+        .map_err(|_| ControlError::SingularTask)?;
+        for i in 0..n {
+            out.s_q[i] = out.qp_dot[i] - qd[i];
+        }
+        let s_q = out.s_q.as_slice();
+        let s_norm = norm(s_q);
+        let model = o.model.model();
+        let p_hat = o.model.p_hat();
+        let mut data = o.model.at(q);
+        let t = &mut out.terms;
+        // W p^ = M^ qp_ddot + C^ qp_dot + G^ (Property 3), by the Christoffel RNEA with p^.
+        if c.model_feedforward {
+            // The lengths match by construction: the result cannot be an error.
+            let _ = model.christoffel(
+                &mut data,
+                p_hat,
+                qd,
+                out.qp_dot.as_slice(),
+                out.qp_ddot.as_slice(),
+                true,
+                t.model.as_mut_slice(),
+            );
+        } else {
+            t.model.fill(0.0);
+        }
+        // The force feed-forward J^T Fe.
+        match c.force_map {
+            ForceMap::Transpose => {
+                for i in 0..n {
+                    t.force[i] = (0..3).map(|r| o.j[(r, i)] * o.fe[r]).sum();
+                }
+            }
+            ForceMap::Inverse | ForceMap::None => t.force.fill(0.0),
+        }
+        // gamma M^ S_q, and V.
+        model.crba(&mut data, p_hat);
+        sc.m_hat.copy_from_slice(&data.m);
+        let mut v = 0.0;
+        for i in 0..n {
+            let ms: f64 = (0..n).map(|k| sc.m_hat[i * n + k] * s_q[k]).sum();
+            t.gamma[i] = c.gamma * ms;
+            v += 0.5 * s_q[i] * ms;
+        }
+        // (39): u = rho^2 W W^T S_q / (rho |W^T S_q| + eps |S_q| e^(-beta t)).
+        t.u.fill(0.0);
+        if c.rho > 0.0 && s_norm > 0.0 {
+            // W^T S_q and W W^T S_q without forming W (regressor_products).
+            let _ = model.regressor_products(
+                &mut data,
+                qd,
+                out.qp_dot.as_slice(),
+                out.qp_ddot.as_slice(),
+                s_q,
+                &mut sc.wts,
+                t.u.as_mut_slice(),
+            );
+            let den = c.rho * norm(&sc.wts) + c.epsilon * s_norm * o.decay;
+            let scale = if den > 0.0 { c.rho * c.rho / den } else { 0.0 };
+            t.u.iter_mut().for_each(|x| *x *= scale);
+        }
+        drop(data);
+        // eta, or eta^ = phi1 + phi2 |qd| with phi^_dot = Gamma [1, |qd|] |S_q|.
+        let (eta, phi_dot) = match c.kind {
+            ControllerKind::Robust | ControllerKind::Classical => (c.eta, [0.0, 0.0]),
+            ControllerKind::Adaptive => {
+                let qn = norm(qd);
+                (
+                    o.phi[0] + o.phi[1] * qn,
+                    [c.adaptation_gain * s_norm, c.adaptation_gain * qn * s_norm],
+                )
+            }
+        };
+        let den_r = eta * s_norm + c.lambda * o.decay;
+        for i in 0..n {
+            t.u_r[i] = if den_r > 0.0 {
+                out.s_q[i] * (eta * eta / den_r)
+            } else {
+                0.0
+            };
+        }
+        t.impedance.fill(0.0);
+        t.null.fill(0.0);
+        for i in 0..n {
+            out.tau[i] = t.model[i] + t.force[i] + t.gamma[i] + t.u[i] + t.u_r[i];
+        }
+        out.v = v;
+        out.eta = eta;
+        out.phi_dot = phi_dot;
+        Ok(())
+    }
+}
