@@ -2,8 +2,11 @@
 //! nested as the core's `ArmParams`, runs whose CSV is `impedance-lab run --csv`'s, sweeps whose
 //! rows are `impedance-lab sweep`'s, and the loop as a running object with live parameters.
 
+use std::sync::Arc;
+
 use impedance_core::arm::{
-    self, ArmError, ArmExternal, ArmParams, ArmStepper as CoreStepper, ArmSweep, UrdfSource,
+    self, ArmError, ArmExternal, ArmLoop, ArmParams, ArmStepper as CoreStepper, ArmSweep,
+    UrdfSource,
 };
 use numpy::PyArray1;
 use pyo3::exceptions::PyValueError;
@@ -12,7 +15,11 @@ use pyo3::types::PyDict;
 use rayon::prelude::*;
 use serde_json::Value;
 
-use crate::{guarded, param_error, plan_of, pool_of, pull_of, shard_of, Pull, SimulationError};
+use crate::law::PyLaw;
+use crate::{
+    guarded, param_error, plan_of, pool_of, pull_of, shard_of, ControllerError, Pull,
+    SimulationError,
+};
 
 /// A URDF arm's error as a Python exception: parameters (out of range, not fitting the arm, a
 /// URDF that does not parse) as `ValueError`, a run that cannot go on as `SimulationError`.
@@ -22,6 +29,37 @@ pub fn arm_error(e: ArmError) -> PyErr {
         e @ (ArmError::Urdf(_) | ArmError::Setup(_)) => PyValueError::new_err(e.to_string()),
         e => SimulationError::new_err(e.to_string()),
     }
+}
+
+/// As [`arm_error`], a failing Python law as `ControllerError` whose cause is its exception.
+fn arm_error_of(py: Python<'_>, e: ArmError, law: Option<&PyLaw>) -> PyErr {
+    match e {
+        e @ ArmError::Controller { .. } => {
+            let err = ControllerError::new_err(e.to_string());
+            if let Some(c) = law.and_then(|l| l.take_error()) {
+                err.set_cause(py, Some(c));
+            }
+            err
+        }
+        e => arm_error(e),
+    }
+}
+
+/// The loop of `p`, with the arm's URDF and `estimate.urdf`'s text when given, and a Python
+/// law in place of the built-in one when given.
+fn loop_of(
+    py: Python<'_>,
+    p: &ArmParams,
+    urdf: Option<UrdfSource>,
+    estimate: Option<UrdfSource>,
+    controller: Option<Py<PyAny>>,
+) -> PyResult<(ArmLoop, Option<Arc<PyLaw>>)> {
+    let mut lp = ArmLoop::with_estimate(p, urdf, estimate).map_err(arm_error)?;
+    let law = controller.map(|f| Arc::new(PyLaw::new(py, f)));
+    if let Some(l) = &law {
+        lp.set_law(l.clone());
+    }
+    Ok((lp, law))
 }
 
 /// The URDF given by Python: its name (for errors and `robot.model`) and its text.
@@ -94,22 +132,33 @@ impl ArmRun {
     }
 }
 
-/// One simulation of a URDF arm, with the GIL released.
+/// One simulation of a URDF arm: with the GIL released, or with a Python law
+/// `controller(obs) -> tau` (which holds it). `estimate_text` is the text of the file that
+/// `estimate.urdf` names (the Python layer reads it).
 #[pyfunction]
-#[pyo3(signature = (params_json, urdf_name=None, urdf_text=None, terms=false))]
+#[pyo3(signature = (params_json, urdf_name=None, urdf_text=None, terms=false, controller=None, estimate_text=None))]
+#[allow(clippy::too_many_arguments)]
 pub fn simulate_arm(
     py: Python<'_>,
     params_json: &str,
     urdf_name: Option<String>,
     urdf_text: Option<String>,
     terms: bool,
+    controller: Option<Py<PyAny>>,
+    estimate_text: Option<String>,
 ) -> PyResult<ArmRun> {
     guarded(|| {
         let p = params_of(params_json, urdf_name.as_deref())?;
-        let src = source(&urdf_name, &urdf_text);
-        let run = py
-            .detach(|| arm::simulate_arm(&p, src))
-            .map_err(arm_error)?;
+        let est_name = p.estimate.urdf.clone();
+        let est = source(&est_name, &estimate_text);
+        let (lp, law) = loop_of(py, &p, source(&urdf_name, &urdf_text), est, controller)?;
+        let st = CoreStepper::from_loop(lp).map_err(|e| arm_error_of(py, e, law.as_deref()))?;
+        let run = match &law {
+            // A Python law needs the GIL at every evaluation: keep it.
+            Some(_) => arm::run_to_end(st),
+            None => py.detach(|| arm::run_to_end(st)),
+        }
+        .map_err(|e| arm_error_of(py, e, law.as_deref()))?;
         Ok(ArmRun { run, terms })
     })
 }
@@ -127,7 +176,7 @@ pub fn arm_params(scenario: &str) -> PyResult<String> {
 /// A sweep of a URDF arm as the CSV of `impedance-lab sweep`, on rayon threads with the GIL
 /// released.
 #[pyfunction]
-#[pyo3(signature = (base_json, urdf_name, urdf_text, grid, samples, runs=None, seed=1, shard=None, threads=None))]
+#[pyo3(signature = (base_json, urdf_name, urdf_text, grid, samples, runs=None, seed=1, shard=None, threads=None, estimate_text=None))]
 #[allow(clippy::too_many_arguments)]
 pub fn sweep_arm(
     py: Python<'_>,
@@ -140,13 +189,16 @@ pub fn sweep_arm(
     seed: u64,
     shard: Option<(u64, u64)>,
     threads: Option<usize>,
+    estimate_text: Option<String>,
 ) -> PyResult<String> {
     guarded(|| {
         let plan = plan_of(&grid, &samples, runs, seed, false)?;
         let shard = shard_of(shard)?;
         let base = params_of(base_json, urdf_name.as_deref())?;
+        let est_name = base.estimate.urdf.clone();
+        let est = source(&est_name, &estimate_text);
         let sw =
-            ArmSweep::new(&base, source(&urdf_name, &urdf_text), None, plan).map_err(arm_error)?;
+            ArmSweep::new(&base, source(&urdf_name, &urdf_text), est, plan).map_err(arm_error)?;
         let pool = pool_of(threads)?;
         Ok(py.detach(|| {
             let indices: Vec<u64> = shard.indices(sw.len()).collect();
@@ -182,24 +234,32 @@ fn external_of(f: Option<&Bound<'_, PyAny>>) -> PyResult<ArmExternal> {
 #[pyclass(module = "impedance_lab._core")]
 pub struct ArmStepper {
     stepper: CoreStepper,
+    law: Option<Arc<PyLaw>>,
     rows: Vec<f64>,
 }
 
 #[pymethods]
 impl ArmStepper {
     #[new]
-    #[pyo3(signature = (params_json, urdf_name=None, urdf_text=None))]
+    #[pyo3(signature = (params_json, urdf_name=None, urdf_text=None, controller=None, estimate_text=None))]
     fn new(
+        py: Python<'_>,
         params_json: &str,
         urdf_name: Option<String>,
         urdf_text: Option<String>,
+        controller: Option<Py<PyAny>>,
+        estimate_text: Option<String>,
     ) -> PyResult<ArmStepper> {
         guarded(|| {
             let p = params_of(params_json, urdf_name.as_deref())?;
+            let est_name = p.estimate.urdf.clone();
+            let est = source(&est_name, &estimate_text);
+            let (lp, law) = loop_of(py, &p, source(&urdf_name, &urdf_text), est, controller)?;
             let stepper =
-                CoreStepper::new(&p, source(&urdf_name, &urdf_text)).map_err(arm_error)?;
+                CoreStepper::from_loop(lp).map_err(|e| arm_error_of(py, e, law.as_deref()))?;
             Ok(ArmStepper {
                 stepper,
+                law,
                 rows: Vec::new(),
             })
         })
@@ -217,8 +277,11 @@ impl ArmStepper {
             let ext = external_of(external_force)?;
             let before = self.rows.len();
             let (stepper, rows) = (&mut self.stepper, &mut self.rows);
-            py.detach(|| stepper.advance(steps, ext, rows))
-                .map_err(arm_error)?;
+            match &self.law {
+                Some(_) => stepper.advance(steps, ext, rows),
+                None => py.detach(|| stepper.advance(steps, ext, rows)),
+            }
+            .map_err(|e| arm_error_of(py, e, self.law.as_deref()))?;
             let w = arm::columns(self.stepper.closed_loop().model()).len();
             Ok((self.rows.len() - before) / w)
         })

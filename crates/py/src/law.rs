@@ -95,6 +95,7 @@ pub struct Observation {
     decay: f64,
     phi: [f64; 2],
     blocks: [Block; 14],
+    pose: Vec<(&'static str, Block)>,
     model: Box<dyn Model>,
 }
 
@@ -128,6 +129,10 @@ impl Observation {
                     values: Vec::new(),
                 },
             ],
+            pose: A::pose_arrays(&o.pose)
+                .into_iter()
+                .map(|(name, shape, values)| (name, Block { shape, values }))
+                .collect(),
             model: Box::new(Snapshot::<A> {
                 model: o.model.clone(),
                 pose: o.pose.clone(),
@@ -263,12 +268,25 @@ impl Observation {
             ))),
         }
     }
+    /// The arm's pose data, a dict of arrays: for a URDF arm `R` and `R_d` (the tool's rotation
+    /// and the desired one, 3 x 3, world frame), `omega` (the tool's angular velocity, rad/s),
+    /// `e_o` and `e_o_dot` (the orientation error sin(theta) k of docs/model.md §18.6 and its
+    /// exact derivative) and `task_rows` (the rows of J that make the task); empty for the
+    /// planar arm.
+    #[getter]
+    fn pose<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let d = PyDict::new(py);
+        for (name, b) in &self.pose {
+            d.set_item(*name, b.to_numpy(py)?)?;
+        }
+        Ok(d)
+    }
     /// The names of the fields.
     #[classattr]
     fn fields() -> Vec<&'static str> {
         let mut v: Vec<&str> = vec!["t", "decay", "phi"];
         v.extend(NAMES[..13].iter());
-        v.extend(["M_hat", "C_hat", "G_hat", "p_hat"]);
+        v.extend(["M_hat", "C_hat", "G_hat", "p_hat", "pose"]);
         v
     }
     fn __repr__(&self) -> String {

@@ -584,6 +584,13 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<arm::ArmRun>()?;
     m.add_class::<arm::ArmStepper>()?;
     m.add("ARM_SCENARIOS", impedance_core::arm::ARM_SCENARIOS.to_vec())?;
+    m.add(
+        "SHIPPED_ARMS",
+        impedance_core::multibody::SHIPPED
+            .iter()
+            .map(|s| s.name)
+            .collect::<Vec<_>>(),
+    )?;
     m.add_class::<Run>()?;
     m.add_class::<Stepper>()?;
     m.add_class::<law::Observation>()?;

@@ -135,8 +135,6 @@ def test_arm_errors_are_value_errors_naming_the_field():
         il.simulate({"scenario": "panda-free", "controller": {"gamma": -1}})
     with pytest.raises(ValueError, match="controller.nope"):
         il.simulate({"scenario": "panda-free", "controller": {"nope": 1}})
-    with pytest.raises(ValueError, match="planar arm"):
-        il.simulate("panda-free", controller=lambda obs: obs.G_hat)
     with pytest.raises(ValueError):
         il.simulate({}, urdf="<robot name='broken'><link name='a'/>")
     with pytest.raises(ValueError, match="cannot read"):

@@ -266,6 +266,15 @@ fn fixed_field_changed(old: &ArmParams, new: &ArmParams) -> Option<&'static str>
         ("trajectory", old.trajectory != new.trajectory),
         ("sim.dt", old.sim.dt != new.sim.dt),
         (
+            "controller.rate_hz",
+            old.controller.rate_hz != new.controller.rate_hz,
+        ),
+        (
+            "controller.delay_ticks",
+            old.controller.delay_ticks != new.controller.delay_ticks,
+        ),
+        ("sensor", old.sensor != new.sensor),
+        (
             "sim.record_every",
             old.sim.record_every != new.sim.record_every,
         ),
@@ -543,8 +552,8 @@ impl ArmLoop {
         out
     }
 
-    /// One evaluation at `t` of the state `s`: the derivative into `ds`, the outputs into
-    /// [`ArmLoop::out`].
+    /// One evaluation of the continuous loop at `t` of the state `s` (the law at this stage,
+    /// from perfect measurements): the derivative into `ds`, the outputs into [`ArmLoop::out`].
     pub fn eval(
         &mut self,
         t: f64,
@@ -552,32 +561,61 @@ impl ArmLoop {
         ext: &ArmExternal,
         ds: &mut [f64],
     ) -> Result<(), ArmEvalError> {
-        let n = self.model.n();
-        let (q, rest) = s.split_at(n);
-        let (qd, rest) = rest.split_at(n);
-        let y = &rest[0..3];
-        let yd = &rest[3..6];
-        let phi = [rest[6], rest[7]];
-        let des = self.desired(t);
+        self.eval_with(t, s, ext, None, ds)
+    }
+
+    /// One evaluation of the sampled loop between ticks (docs/model.md §13): the plant at the
+    /// true state under the last tick's held torque and `phi^_dot` ([`ArmLoop::out`]'s
+    /// command, which [`ArmLoop::control_at_tick`] set), the filter (14) driven by the held
+    /// measured force `fe_m`.
+    pub fn eval_held(
+        &mut self,
+        t: f64,
+        s: &[f64],
+        ext: &ArmExternal,
+        fe_m: [f64; 3],
+        ds: &mut [f64],
+    ) -> Result<(), ArmEvalError> {
+        self.eval_with(t, s, ext, Some(fe_m), ds)
+    }
+
+    /// The kinematics of `q` along `qd` into the workspace: the tool's position, rotation,
+    /// velocity and angular velocity.
+    fn kinematics(
+        &mut self,
+        q: &[f64],
+        qd: &[f64],
+    ) -> (Vector3<f64>, Matrix3<f64>, Vector3<f64>, Vector3<f64>) {
         let model = &self.model;
         let data = &mut self.data;
         // Lengths are fixed at setup: these cannot fail.
         let _ = model.forward(data, q);
         model.jacobian(data);
         let twist = model.jacobian_dot(data, qd).unwrap_or([0.0; 6]);
-        let p = data.tool.r;
-        let rot = data.tool.e;
-        let pdot = Vector3::new(twist[0], twist[1], twist[2]);
-        let w = Vector3::new(twist[3], twist[4], twist[5]);
-        // The environment: the plane wall, the push and an external force.
+        (
+            data.tool.r,
+            data.tool.e,
+            Vector3::new(twist[0], twist[1], twist[2]),
+            Vector3::new(twist[3], twist[4], twist[5]),
+        )
+    }
+
+    /// The force on the tool at `t`: the plane wall, the push and the external force.
+    fn environment(
+        &self,
+        t: f64,
+        p: &Vector3<f64>,
+        pdot: &Vector3<f64>,
+        ext: &ArmExternal,
+    ) -> Vector3<f64> {
         let pw = &self.params.wall;
-        let mut fe = ext.force(&p, &pdot);
+        let mut fe = ext.force(p, pdot);
         if pw.enabled {
             let d = self
                 .normal
                 .dot(&(p - Vector3::new(pw.point[0], pw.point[1], pw.point[2])));
             if d > 0.0 {
-                let f = pw.stiffness * d + pw.damping * self.normal.dot(&pdot);
+                let f = pw.stiffness * d + pw.damping * self.normal.dot(pdot);
                 if f > 0.0 {
                     fe += self.normal * f;
                 }
@@ -587,7 +625,20 @@ impl ArmLoop {
         if t >= push.start && t < push.start + push.duration {
             fe += Vector3::new(push.force[0], push.force[1], push.force[2]);
         }
-        // (14), (15) per translational axis.
+        fe
+    }
+
+    /// What perfect sensors read of the state `s` at `t`: the true force on the tool, N.
+    pub fn sense(&mut self, t: f64, s: &[f64], ext: &ArmExternal) -> [f64; 3] {
+        let n = self.model.n();
+        let (p, _, pdot, _) = self.kinematics(&s[..n], &s[n..2 * n]);
+        let fe = self.environment(t, &p, &pdot, ext);
+        [fe[0], fe[1], fe[2]]
+    }
+
+    /// The filter (14) per translational axis driven by `fe`, and the modified target (15):
+    /// `(yddot, X~d, X~d_dot, X~d_ddot)`.
+    fn filter(&self, des: &[[f64; 3]; 3], y: &[f64], yd: &[f64], fe: &[f64; 3]) -> [[f64; 3]; 4] {
         let imp = &self.params.impedance;
         let mut ydd = [0.0; 3];
         for i in 0..3 {
@@ -595,19 +646,60 @@ impl ArmLoop {
                 (fe[i] - imp.force_reference[i] - imp.damping[i] * yd[i] - imp.stiffness[i] * y[i])
                     / imp.mass[i];
         }
-        let mut e = [0.0; 3];
         let mut xt_dot = [0.0; 3];
         let mut xt_ddot = [0.0; 3];
         let mut xt = [0.0; 3];
         for i in 0..3 {
             xt[i] = des[0][i] - y[i];
-            e[i] = xt[i] - p[i];
             xt_dot[i] = des[1][i] - yd[i];
             xt_ddot[i] = des[2][i] - ydd[i];
         }
+        [ydd, xt, xt_dot, xt_ddot]
+    }
+
+    /// The sampled loop's tick (docs/model.md §13, step 2): the law from the measurement
+    /// `q_m`, `qd_m`, `fe_m` and the controller's own exact state of `s` (the filter's `y`,
+    /// `ydot`, the time and `phi^`). The command (its torque clamped) is left in
+    /// [`ArmLoop::out`] to be held until the next tick.
+    pub fn control_at_tick(
+        &mut self,
+        t: f64,
+        s: &[f64],
+        q_m: &[f64],
+        qd_m: &[f64],
+        fe_m: [f64; 3],
+    ) -> Result<(), ArmEvalError> {
+        let n = self.model.n();
+        let rest = &s[2 * n..];
+        let des = self.desired(t);
+        let (p, rot, pdot, w) = self.kinematics(q_m, qd_m);
+        let [_, xt, xt_dot, xt_ddot] = self.filter(&des, &rest[0..3], &rest[3..6], &fe_m);
+        let phi = [rest[6], rest[7]];
+        let k = Kinematics { p, rot, pdot, w };
+        self.run_law(t, q_m, qd_m, &k, &des, [xt, xt_dot, xt_ddot], fe_m, phi)
+    }
+
+    /// The law on an observation of `q`, `qd` (whose kinematics `k` are in the workspace), the
+    /// desired and modified targets and the force `fe`; the command into [`ArmLoop::out`], its
+    /// torque checked and clamped to the actuator's limits.
+    #[allow(clippy::too_many_arguments)]
+    fn run_law(
+        &mut self,
+        t: f64,
+        q: &[f64],
+        qd: &[f64],
+        k: &Kinematics,
+        des: &[[f64; 3]; 3],
+        target: [[f64; 3]; 3],
+        fe: [f64; 3],
+        phi: [f64; 2],
+    ) -> Result<(), ArmEvalError> {
+        let n = self.model.n();
+        let [xt, xt_dot, xt_ddot] = target;
+        let (p, rot, pdot, w) = (k.p, k.rot, k.pdot, k.w);
         let (e_o, e_o_dot) = orientation_error(&self.r_d, &Vector3::zeros(), &rot, &w);
-        self.jlin.copy_from_slice(&data.j[..3 * n]);
         let decay = libm::exp(-self.params.controller.beta * t);
+        let data = &self.data;
         // The observation, from buffers moved in and back.
         let b = &mut self.bufs;
         b.q.copy_from_slice(q);
@@ -621,7 +713,7 @@ impl ArmLoop {
             xt,
             xt_dot,
             xt_ddot,
-            [fe[0], fe[1], fe[2]],
+            fe,
         ];
         for (v, x) in b.task.iter_mut().zip(vectors) {
             v.copy_from_slice(&x);
@@ -705,7 +797,43 @@ impl ArmLoop {
                 *tau = tau.clamp(-l, l);
             }
         }
+        Ok(())
+    }
+
+    /// One evaluation at `t` of the state `s`: continuous (`held = None`: the law at this
+    /// stage) or between the sampled loop's ticks (`held = Some(fe_m)`).
+    fn eval_with(
+        &mut self,
+        t: f64,
+        s: &[f64],
+        ext: &ArmExternal,
+        held: Option<[f64; 3]>,
+        ds: &mut [f64],
+    ) -> Result<(), ArmEvalError> {
+        let n = self.model.n();
+        let (q, rest) = s.split_at(n);
+        let (qd, rest) = rest.split_at(n);
+        let y = &rest[0..3];
+        let yd = &rest[3..6];
+        let phi = [rest[6], rest[7]];
+        let des = self.desired(t);
+        let (p, rot, pdot, w) = self.kinematics(q, qd);
+        let fe = self.environment(t, &p, &pdot, ext);
+        let fe3 = [fe[0], fe[1], fe[2]];
+        // (14), (15) per translational axis, driven by the force the controller measured.
+        let [ydd, xt, xt_dot, xt_ddot] = self.filter(&des, y, yd, held.as_ref().unwrap_or(&fe3));
+        let mut e = [0.0; 3];
+        for i in 0..3 {
+            e[i] = xt[i] - p[i];
+        }
+        self.jlin.copy_from_slice(&self.data.j[..3 * n]);
+        if held.is_none() {
+            let k = Kinematics { p, rot, pdot, w };
+            self.run_law(t, q, qd, &k, &des, [xt, xt_dot, xt_ddot], fe3, phi)?;
+        }
         // The plant (1): M qdd = tau - (C qd + G) - friction - J^T Fe.
+        let model = &self.model;
+        let data = &mut self.data;
         model.crba(data, &self.p_plant);
         self.mchol.copy_from_slice(&data.m);
         let _ = model.rnea(data, &self.p_plant, qd, &self.zeros, &mut self.h);
@@ -728,18 +856,27 @@ impl ArmLoop {
         ds[2 * n..2 * n + 3].copy_from_slice(yd);
         ds[2 * n + 3..2 * n + 6].copy_from_slice(&ydd);
         ds[2 * n + 6..2 * n + 8].copy_from_slice(&self.out.control.phi_dot);
+        let (e_o, _) = orientation_error(&self.r_d, &Vector3::zeros(), &rot, &w);
         let o = &mut self.out;
         o.x = [p[0], p[1], p[2]];
         o.xd = des[0];
         o.xt = xt;
-        o.e = [e[0], e[1], e[2]];
+        o.e = e;
         o.e_o = if self.task == Task::Pose {
             [e_o[0], e_o[1], e_o[2]]
         } else {
             [0.0; 3]
         };
-        o.fe = [fe[0], fe[1], fe[2]];
+        o.fe = fe3;
         o.xdot = [pdot[0], pdot[1], pdot[2]];
         Ok(())
     }
+}
+
+/// The tool's kinematics at one state: position, rotation, velocity, angular velocity.
+struct Kinematics {
+    p: Vector3<f64>,
+    rot: Matrix3<f64>,
+    pdot: Vector3<f64>,
+    w: Vector3<f64>,
 }

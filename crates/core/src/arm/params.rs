@@ -9,7 +9,7 @@ use serde::{Deserialize, Serialize};
 use serde_json::Value;
 
 use crate::error::{ParamError, Range};
-use crate::params::{ControllerKind, ForceMap};
+use crate::params::{ControllerKind, ForceMap, SensorParams};
 
 /// The task the controller tracks (docs/model.md §18).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
@@ -145,6 +145,12 @@ pub struct ArmControllerParams {
     pub torque_limit: Option<TorqueLimit>,
     /// k_null of the null-space posture velocity, 1/s.
     pub null_stiffness: f64,
+    /// The control rate of the sampled loop, Hz (docs/model.md §13); null: the continuous loop.
+    #[serde(default)]
+    pub rate_hz: Option<f64>,
+    /// The controller acts on the measurement of this many ticks ago (sampled loop).
+    #[serde(default)]
+    pub delay_ticks: u32,
 }
 
 /// `wall`: a plane (docs/model.md §18).
@@ -227,6 +233,9 @@ pub struct ArmParams {
     pub trajectory: ArmTrajectoryParams,
     /// Step and duration.
     pub sim: ArmSimParams,
+    /// The sensors' noise in the sampled loop (docs/model.md §13).
+    #[serde(default)]
+    pub sensor: SensorParams,
 }
 
 /// The Panda's start and rest posture in the presets (Franka's "ready" pose), rad.
@@ -283,6 +292,8 @@ impl ArmParams {
                 model_feedforward: true,
                 torque_limit: Some(TorqueLimit::Named("effort".into())),
                 null_stiffness: 10.0,
+                rate_hz: None,
+                delay_ticks: 0,
             },
             wall: PlaneParams {
                 enabled: false,
@@ -308,6 +319,7 @@ impl ArmParams {
                 dt: 1e-3,
                 record_every: 1,
             },
+            sensor: SensorParams::default(),
         };
         match name {
             "panda-free" => {}
@@ -465,6 +477,7 @@ impl ArmParams {
                 },
             });
         }
+        self.validate_sampling()?;
         if self.controller.kind == ControllerKind::Classical {
             return Err(ParamError::WrongType {
                 path: "controller.kind".into(),
@@ -484,6 +497,51 @@ impl ArmParams {
             }
         }
         Ok(())
+    }
+}
+
+impl ArmParams {
+    /// RK4 steps per control tick, `k_c = 1 / (rate_hz dt)`, for the sampled loop; `None` for
+    /// the continuous loop.
+    pub fn steps_per_tick(&self) -> Option<u64> {
+        let rate = self.controller.rate_hz?;
+        let k = libm::round(1.0 / (rate * self.sim.dt));
+        Some(if k >= 1.0 { k as u64 } else { 1 })
+    }
+
+    /// docs/model.md §13 as for the planar arm: the control period is a whole number of steps
+    /// (within a relative 1e-9); noise and delay need a sampled loop.
+    fn validate_sampling(&self) -> Result<(), ParamError> {
+        match self.controller.rate_hz {
+            Some(rate_hz) => {
+                let dt = self.sim.dt;
+                let steps = 1.0 / (rate_hz * dt);
+                let whole = libm::round(steps);
+                if whole < 1.0 || libm::fabs(steps - whole) > 1e-9 * steps {
+                    return Err(ParamError::RateNotWholeSteps { rate_hz, dt, steps });
+                }
+                Ok(())
+            }
+            None => {
+                let s = &self.sensor;
+                let needs = [
+                    ("sensor.position_noise", s.position_noise),
+                    ("sensor.velocity_noise", s.velocity_noise),
+                    ("sensor.force_noise", s.force_noise),
+                    (
+                        "controller.delay_ticks",
+                        f64::from(self.controller.delay_ticks),
+                    ),
+                ];
+                match needs.into_iter().find(|&(_, v)| v != 0.0) {
+                    Some((field, value)) => Err(ParamError::NeedsSampledLoop {
+                        field: field.to_string(),
+                        value,
+                    }),
+                    None => Ok(()),
+                }
+            }
+        }
     }
 }
 
@@ -751,6 +809,42 @@ pub const ARM_SPECS: &[ArmSpec] = &[
         unit: "1/s",
         range: r(0.0, 1e3),
         description: "k_null of the null-space posture velocity",
+    },
+    ArmSpec {
+        path: "controller.rate_hz",
+        unit: "Hz",
+        range: pos(1e7),
+        description: "control rate of the sampled loop, zero-order hold between ticks; null = continuous-time control",
+    },
+    ArmSpec {
+        path: "controller.delay_ticks",
+        unit: "ticks",
+        range: r(0.0, 1000.0),
+        description: "the controller acts on the measurement of this many ticks ago (sampled loop)",
+    },
+    ArmSpec {
+        path: "sensor.position_noise",
+        unit: "rad",
+        range: r(0.0, 10.0),
+        description: "standard deviation of the encoder noise on q (sampled loop; m for a prismatic joint)",
+    },
+    ArmSpec {
+        path: "sensor.velocity_noise",
+        unit: "rad/s",
+        range: r(0.0, 1e3),
+        description: "standard deviation of the noise on qd (sampled loop)",
+    },
+    ArmSpec {
+        path: "sensor.force_noise",
+        unit: "N",
+        range: r(0.0, 1e4),
+        description: "standard deviation of the force-sensor noise on each axis (sampled loop)",
+    },
+    ArmSpec {
+        path: "sensor.seed",
+        unit: "",
+        range: r(0.0, 9007199254740992.0),
+        description: "seed of the SplitMix64 noise generator",
     },
     ArmSpec {
         path: "wall.normal",

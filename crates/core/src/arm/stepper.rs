@@ -2,11 +2,74 @@
 //! of steps with an external force on the tool (the page's hand), and [`simulate_arm`], a stepper
 //! run from start to end. Step `k` is at `t = k dt`; a sample is recorded every `record_every`
 //! steps, `t = 0` and the last step included. Stepping allocates nothing but the samples' rows.
+//!
+//! With `controller.rate_hz` the loop is sampled (docs/model.md §13, as for the planar arm): at
+//! the ticks `k = 0, k_c, 2 k_c, ...`, before the step (and before a sample at that step), the
+//! sensors measure the true `q`, `qd` and `Fe` with noise (`2 n + 3` standard normals per tick,
+//! in the order `q1..qn, qd1..qdn, fe1..fe3`, whatever the sigmas), the measurement joins the
+//! history, and the law acts on that of `delay_ticks` ticks ago (tick 0's while there is none);
+//! its clamped torque, `phi^_dot` and the measured force are held until the next tick.
+
+use std::collections::VecDeque;
 
 use super::closed_loop::{ArmEvalError, ArmExternal, ArmLoop, UrdfSource};
 use super::params::ArmParams;
 use super::record::{self, ArmRun};
 use super::ArmError;
+use crate::noise::SplitMix64;
+
+/// The sampled loop's state besides the ODE's: the clock, the noise, the history, the hold.
+#[derive(Clone, Debug)]
+struct Sampled {
+    steps_per_tick: u64,
+    delay: usize,
+    sigma: [f64; 3],
+    rng: SplitMix64,
+    /// Measurements `[q (n), qd (n), fe (3)]`, the newest last, at most `delay + 1`.
+    history: VecDeque<Vec<f64>>,
+    /// The measured force held since the last tick, and that tick's step.
+    held: Option<(u64, [f64; 3])>,
+}
+
+impl Sampled {
+    fn new(p: &ArmParams, steps_per_tick: u64) -> Sampled {
+        let s = &p.sensor;
+        let delay = p.controller.delay_ticks as usize;
+        Sampled {
+            steps_per_tick,
+            delay,
+            sigma: [s.position_noise, s.velocity_noise, s.force_noise],
+            rng: SplitMix64::new(s.seed),
+            history: VecDeque::with_capacity(delay + 1),
+            held: None,
+        }
+    }
+
+    /// Step 1 of docs/model.md §13: the true `q`, `qd` (the first `2 n` of `s`) and `fe` with
+    /// fresh noise, appended to the history; the measurement the law acts on is the front.
+    fn measure(&mut self, s: &[f64], n: usize, fe: [f64; 3]) -> &[f64] {
+        let [sq, sqd, sf] = self.sigma;
+        // The oldest buffer is reused once the history is full: no allocation after that.
+        let mut m = if self.history.len() > self.delay {
+            self.history.pop_front().unwrap_or_default()
+        } else {
+            Vec::with_capacity(2 * n + 3)
+        };
+        m.clear();
+        for i in 0..n {
+            m.push(s[i] + sq * self.rng.normal());
+        }
+        for i in 0..n {
+            m.push(s[n + i] + sqd * self.rng.normal());
+        }
+        for f in fe {
+            m.push(f + sf * self.rng.normal());
+        }
+        self.history.push_back(m);
+        // The front is tick k - delay once the history is full, tick 0's before that.
+        self.history.front().map_or(&[], |v| v.as_slice())
+    }
+}
 
 /// Above this joint speed (rad/s or m/s) the run has diverged.
 pub const DIVERGED_SPEED: f64 = 1e4;
@@ -22,6 +85,7 @@ pub struct ArmStepper {
     every: u64,
     ks: [Vec<f64>; 4],
     x: Vec<f64>,
+    sampled: Option<Sampled>,
     failed: Option<ArmError>,
 }
 
@@ -41,6 +105,7 @@ impl ArmStepper {
             every: u64::from(params.sim.record_every),
             ks: std::array::from_fn(|_| vec![0.0; len]),
             x: vec![0.0; len],
+            sampled: params.steps_per_tick().map(|k| Sampled::new(&params, k)),
             s,
             k: 0,
             lp,
@@ -86,12 +151,41 @@ impl ArmStepper {
             return Err(e.clone());
         }
         let t = self.time();
+        let held = self.held(&ext).map_err(|e| self.error(e, t))?;
         let mut k1 = std::mem::take(&mut self.ks[0]);
-        let r = self.lp.eval(t, &self.s, &ext, &mut k1);
+        let r = match held {
+            Some(fe_m) => self.lp.eval_held(t, &self.s, &ext, fe_m, &mut k1),
+            None => self.lp.eval(t, &self.s, &ext, &mut k1),
+        };
         self.ks[0] = k1;
         r.map_err(|e| self.error(e, t))?;
         record::push_row(rows, t, &self.s, &self.lp);
         Ok(())
+    }
+
+    /// The sampled loop's held measured force at the current step, running the tick when one
+    /// is due (the law's command is left in the loop's outputs); `None` for the continuous loop.
+    fn held(&mut self, ext: &ArmExternal) -> Result<Option<[f64; 3]>, ArmEvalError> {
+        let k = self.k;
+        let t = self.time();
+        let n = self.lp.model().n();
+        let Some(sm) = self.sampled.as_mut() else {
+            return Ok(None);
+        };
+        match sm.held {
+            Some((at, fe_m)) if at == k || !k.is_multiple_of(sm.steps_per_tick) => {
+                return Ok(Some(fe_m))
+            }
+            _ => {}
+        }
+        let fe = self.lp.sense(t, &self.s, ext);
+        let m = sm.measure(&self.s, n, fe);
+        let (q_m, rest) = m.split_at(n);
+        let (qd_m, fe_m) = rest.split_at(n);
+        let fe_m = [fe_m[0], fe_m[1], fe_m[2]];
+        self.lp.control_at_tick(t, &self.s, q_m, qd_m, fe_m)?;
+        sm.held = Some((k, fe_m));
+        Ok(Some(fe_m))
     }
 
     /// Advances by `steps` RK4 steps with the external force `ext` (at every stage), appending
@@ -118,6 +212,9 @@ impl ArmStepper {
         let n = self.lp.model().n();
         let params = self.lp.params().clone();
         let fail = |e: ArmEvalError, t: f64, s: &[f64]| eval_error(e, t, s, n, &params);
+        if self.sampled.is_some() {
+            return self.run_sampled(steps, ext, rows);
+        }
         let [k1, k2, k3, k4] = &mut self.ks;
         for _ in 0..steps {
             let t = self.k as f64 * dt;
@@ -146,6 +243,63 @@ impl ArmStepper {
             }
             self.lp
                 .eval(tn, &self.x, ext, k4)
+                .map_err(|e| fail(e, tn, &self.x))?;
+            let h6 = dt / 6.0;
+            for i in 0..len {
+                self.s[i] += h6 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
+            }
+            self.k += 1;
+            check(tn, &self.s, n)?;
+        }
+        Ok(())
+    }
+}
+
+impl ArmStepper {
+    /// The sampled loop (docs/model.md §13): a tick when one is due, then RK4 under the hold.
+    fn run_sampled(
+        &mut self,
+        steps: u64,
+        ext: &ArmExternal,
+        rows: &mut Vec<f64>,
+    ) -> Result<(), ArmError> {
+        let dt = self.dt;
+        let len = self.s.len();
+        let n = self.lp.model().n();
+        let params = self.lp.params().clone();
+        let fail = |e: ArmEvalError, t: f64, s: &[f64]| eval_error(e, t, s, n, &params);
+        for _ in 0..steps {
+            let t = self.k as f64 * dt;
+            let th = (self.k as f64 + 0.5) * dt;
+            let tn = (self.k + 1) as f64 * dt;
+            let fe_m = self
+                .held(ext)
+                .map_err(|e| fail(e, t, &self.s))?
+                .unwrap_or([0.0; 3]);
+            let [k1, k2, k3, k4] = &mut self.ks;
+            self.lp
+                .eval_held(t, &self.s, ext, fe_m, k1)
+                .map_err(|e| fail(e, t, &self.s))?;
+            if self.k.is_multiple_of(self.every) {
+                record::push_row(rows, t, &self.s, &self.lp);
+            }
+            for i in 0..len {
+                self.x[i] = self.s[i] + 0.5 * dt * k1[i];
+            }
+            self.lp
+                .eval_held(th, &self.x, ext, fe_m, k2)
+                .map_err(|e| fail(e, th, &self.x))?;
+            for i in 0..len {
+                self.x[i] = self.s[i] + 0.5 * dt * k2[i];
+            }
+            self.lp
+                .eval_held(th, &self.x, ext, fe_m, k3)
+                .map_err(|e| fail(e, th, &self.x))?;
+            for i in 0..len {
+                self.x[i] = self.s[i] + dt * k3[i];
+            }
+            self.lp
+                .eval_held(tn, &self.x, ext, fe_m, k4)
                 .map_err(|e| fail(e, tn, &self.x))?;
             let h6 = dt / 6.0;
             for i in 0..len {

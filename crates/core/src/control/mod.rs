@@ -120,6 +120,12 @@ pub trait Arm: 'static {
     type Pose: Clone + fmt::Debug + Send + Sync + 'static;
     /// The controller's model of the arm, its estimate p^ (Table 2 for the planar arm).
     type Model: Dynamics<Self> + Clone + fmt::Debug + Send + Sync + 'static;
+
+    /// The pose data as named arrays, `(name, (rows, columns), column-major values)`, for a law
+    /// written outside Rust (a Python callable's `obs.pose`). None by default.
+    fn pose_arrays(_pose: &Self::Pose) -> Vec<(&'static str, (usize, usize), Vec<f64>)> {
+        Vec::new()
+    }
 }
 
 /// The estimated dynamics `M^(q)`, `C^(q, qd)`, `G^(q)` of an arm (docs/model.md §2 with the

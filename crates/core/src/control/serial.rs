@@ -135,6 +135,24 @@ impl Arm for Serial {
     type Parameters = DVector<f64>;
     type Pose = SerialPose;
     type Model = SerialModel;
+
+    /// `R`, `R_d` (3 x 3), `omega`, `e_o`, `e_o_dot` (3) and `task_rows` (m: the rows of the
+    /// 6 x n `J` that make the task, 0-2 linear, 3-5 angular).
+    fn pose_arrays(p: &SerialPose) -> Vec<(&'static str, (usize, usize), Vec<f64>)> {
+        let col_major = |r: &[[f64; 3]; 3]| (0..9).map(|k| r[k % 3][k / 3]).collect();
+        vec![
+            ("R", (3, 3), col_major(&p.rotation)),
+            ("R_d", (3, 3), col_major(&p.rotation_d)),
+            ("omega", (3, 1), p.omega.to_vec()),
+            ("e_o", (3, 1), p.e_o.to_vec()),
+            ("e_o_dot", (3, 1), p.e_o_dot.to_vec()),
+            (
+                "task_rows",
+                (p.m, 1),
+                p.rows[..p.m].iter().map(|&r| r as f64).collect(),
+            ),
+        ]
+    }
 }
 
 impl Dynamics<Serial> for SerialModel {

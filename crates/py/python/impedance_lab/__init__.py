@@ -51,6 +51,9 @@ SCENARIOS = ("paper-1", "paper-2", "paper-3", "paper-4")
 #: The URDF arms' presets (docs/model.md §18): the Panda free, on a table, adaptive.
 ARM_SCENARIOS = tuple(_core.ARM_SCENARIOS)
 
+#: The arms shipped with the core (``robot.model`` and ``estimate.urdf`` name them).
+SHIPPED_ARMS = tuple(_core.SHIPPED_ARMS)
+
 ParamsLike = Union[str, Mapping[str, Any], None]
 UrdfLike = Union[str, "os.PathLike[str]", None]
 
@@ -69,6 +72,37 @@ def _urdf(urdf: UrdfLike) -> Tuple[Optional[str], Optional[str]]:
     if isinstance(urdf, str):
         return "urdf", urdf
     raise TypeError(f"urdf is a path or a URDF's text, not {type(urdf).__name__}")
+
+
+def _estimate(p: ParamsLike) -> Tuple[ParamsLike, Optional[str]]:
+    """``(params, text)``: a URDF arm's ``estimate.urdf`` given as a file's path (a string that
+    is not a shipped arm's name, or an ``os.PathLike``) is read here, as ``impedance-lab run``
+    reads it, and its text goes to the core beside the parameters (which keep the path)."""
+    if not isinstance(p, Mapping):
+        return p, None
+    est = p.get("estimate")
+    if not isinstance(est, Mapping):
+        return p, None
+    path = est.get("urdf")
+    if path is None or (isinstance(path, str) and path in SHIPPED_ARMS):
+        return p, None
+    if not isinstance(path, (str, os.PathLike)):
+        raise ValueError(
+            f"estimate.urdf: a shipped arm ({', '.join(SHIPPED_ARMS)}) or a URDF file's path, "
+            f"not {type(path).__name__}"
+        )
+    path = os.fspath(path)
+    try:
+        with open(path, encoding="utf-8") as f:
+            text = f.read()
+    except OSError as e:
+        raise ValueError(
+            f"estimate.urdf = `{path}`: not a shipped arm ({', '.join(SHIPPED_ARMS)}) and "
+            f"cannot be read: {e.strerror}"
+        ) from None
+    out = dict(p)
+    out["estimate"] = dict(est, urdf=path)
+    return out, text
 
 
 def _is_arm(p: ParamsLike, urdf: UrdfLike) -> bool:
@@ -219,16 +253,22 @@ def simulate(
     ``sim``); with a URDF the arm starts from its own defaults (zeros, its own task) and the
     scenario, when not an arm's, is ``panda-free``, as ``impedance-lab run --urdf`` does. The
     columns are those of ``impedance-lab run --scenario panda-... --csv`` (n joints, 3 task
-    axes); the metrics are the arm's. A Python ``controller`` runs the planar arm only.
+    axes); the metrics are the arm's. ``estimate.urdf`` names a shipped arm
+    (:data:`SHIPPED_ARMS`) or a URDF file's path, whose masses the controller believes
+    (docs/model.md §18.5).
+
+    A Python ``controller`` runs a URDF arm too, with the same :class:`Observation`: ``q``,
+    ``qd`` and the returned torque have n entries; ``x``, ``x_dot``, ``xd``, ``xt`` and their
+    derivatives and ``fe`` are the tool's three translational axes (world frame); ``J`` and
+    ``Jdot`` are the whole 6 x n Jacobian (linear rows, then angular); ``M_hat``, ``C_hat``
+    (Christoffel), ``G_hat`` and ``W(qd_r, qdd_r)`` (n x 10n) are the estimate's; ``pose``
+    holds the rotations, the orientation error and the task's rows. The torque is clamped to
+    ``controller.torque_limit`` (the URDF's effort limits by default) as the built-in law's is.
     """
     if _is_arm(params, urdf):
-        if controller is not None:
-            raise ValueError(
-                "controller=: a Python law runs the planar arm (paper-1 ... paper-4); a URDF arm "
-                "runs the built-in (47) or (57)"
-            )
         name, text = _urdf(urdf)
-        return Run(_core.simulate_arm(_to_json(params), name, text, terms))
+        params, est = _estimate(params)
+        return Run(_core.simulate_arm(_to_json(params), name, text, terms, controller, est))
     return Run(_core.simulate(_to_json(params), controller, terms))
 
 
@@ -397,6 +437,7 @@ def sweep(
     """
     if _is_arm(base, urdf):
         name, text = _urdf(urdf)
+        base, est = _estimate(base)
         return SweepResult(
             _core.sweep_arm(
                 _to_json(base),
@@ -408,6 +449,7 @@ def sweep(
                 seed,
                 tuple(shard) if shard is not None else None,
                 threads,
+                est,
             )
         )
     return SweepResult(
@@ -450,7 +492,7 @@ class Stepper:
     >>> s.set_params({"impedance": {"stiffness": [300, 300]}})   # the state carries on
     >>> s.samples().columns["x1"]
 
-    ``controller`` is a Python law as in :func:`simulate`.
+    ``controller`` is a Python law as in :func:`simulate`, for the planar arm and URDF arms.
 
     A URDF arm (``Stepper("panda-free")``, or ``urdf=`` as in :func:`simulate`) runs the same
     way: ``external_force`` is ``(fx, fy, fz)`` or a spring with a 3-D ``anchor``; the state's
@@ -465,10 +507,9 @@ class Stepper:
         self, params: ParamsLike = "paper-1", *, controller=None, urdf: UrdfLike = None
     ) -> None:
         if _is_arm(params, urdf):
-            if controller is not None:
-                raise ValueError("controller=: a Python law runs the planar arm only")
             name, text = _urdf(urdf)
-            self._s = _core.ArmStepper(_to_json(params), name, text)
+            params, est = _estimate(params)
+            self._s = _core.ArmStepper(_to_json(params), name, text, controller, est)
         else:
             self._s = _core.Stepper(_to_json(params), controller)
 
