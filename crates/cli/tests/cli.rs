@@ -708,3 +708,77 @@ fn estimate_urdf_reads_a_second_file_for_the_controllers_model() {
     assert_error(&o, &["estimate.urdf", "/nonexistent/arm.urdf"]);
     fs::remove_dir_all(&dir).unwrap();
 }
+
+#[test]
+fn an_arms_sweep_draws_its_metric_and_names_a_wrong_one() {
+    let dir = std::env::temp_dir().join(format!("il-arm-png-{}", std::process::id()));
+    fs::create_dir_all(&dir).unwrap();
+    let line = dir.join("line.png");
+    let o = cli(&[
+        "sweep",
+        "-s",
+        "panda-free",
+        "--set",
+        "sim.duration=0.1",
+        "--grid",
+        "controller.gamma=10:50:3",
+        "--metric",
+        "max_error_after_50ms_mm",
+        "--png",
+        line.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert_png(&line);
+    // The CSV is the one without --png.
+    let plain = cli(&[
+        "sweep",
+        "-s",
+        "panda-free",
+        "--set",
+        "sim.duration=0.1",
+        "--grid",
+        "controller.gamma=10:50:3",
+    ]);
+    assert_eq!(stdout(&o), stdout(&plain));
+    let heat = dir.join("heat.png");
+    let o = cli(&[
+        "sweep",
+        "-s",
+        "panda-free",
+        "--set",
+        "sim.duration=0.1",
+        "--grid",
+        "controller.gamma=10:50:2",
+        "--grid",
+        "impedance.stiffness[2]=50:150:2",
+        "--metric",
+        "torque_peak_nm_4",
+        "--png",
+        heat.to_str().unwrap(),
+        "--out",
+        dir.join("heat.csv").to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert_png(&heat);
+    for (metric, want) in [
+        ("settle_time_s_9", "is not a metric column"),
+        ("controller.gamma", "is not a metric"),
+    ] {
+        let o = cli(&[
+            "sweep",
+            "-s",
+            "panda-free",
+            "--set",
+            "sim.duration=0.1",
+            "--grid",
+            "controller.gamma=10:50:2",
+            "--metric",
+            metric,
+            "--png",
+            dir.join("bad.png").to_str().unwrap(),
+        ]);
+        assert!(!o.status.success());
+        assert!(stderr(&o).contains(want), "{metric}: {}", stderr(&o));
+    }
+    let _ = fs::remove_dir_all(&dir);
+}

@@ -15,21 +15,64 @@ use impedance_plot::{Chart, Legend};
 use super::{nominal_metrics, Cell};
 use crate::plot::{figure, png, Band, Bars, Line, STYLE};
 
-fn label_of(metric: Metric) -> String {
-    if metric.unit().is_empty() {
-        metric.name().to_string()
-    } else {
-        format!("{} ({})", metric.name(), metric.unit())
+/// What a figure of one metric shows, for a planar or a URDF arm's sweep.
+pub struct MetricFigure<'a> {
+    /// The plan.
+    pub plan: &'a Plan,
+    /// The varied paths.
+    pub paths: Vec<String>,
+    /// The base's scenario.
+    pub scenario: String,
+    /// The metric's column name.
+    pub name: String,
+    /// Its unit.
+    pub unit: String,
+    /// The base's value of each varied path.
+    pub base_values: Vec<Option<f64>>,
+    /// The metric of the base setup (a histogram marks it), if known.
+    pub nominal: Option<f64>,
+    /// Whether a null is a settle time that never comes.
+    pub settle: bool,
+}
+
+impl MetricFigure<'_> {
+    fn label(&self) -> String {
+        if self.unit.is_empty() {
+            self.name.clone()
+        } else {
+            format!("{} ({})", self.name, self.unit)
+        }
     }
 }
 
 /// The figure of one metric over the sweep: a heatmap (two axes), a line (one axis) or a
 /// histogram (Monte Carlo). `cells` holds one entry per run, in run order.
 pub fn metric_png(path: &Path, sweep: &Sweep, metric: Metric, cells: &[Cell]) -> Result<()> {
-    match sweep.plan() {
-        Plan::Grid(axes) if axes.len() == 2 => heatmap(path, sweep, axes, metric, cells),
-        Plan::Grid(axes) => line(path, sweep, &axes[0], metric, cells),
-        Plan::MonteCarlo { .. } => histogram(path, sweep, metric, cells),
+    let monte_carlo = matches!(sweep.plan(), Plan::MonteCarlo { .. });
+    let fig = MetricFigure {
+        plan: sweep.plan(),
+        paths: sweep.paths().iter().map(|p| p.to_string()).collect(),
+        scenario: sweep.base().scenario.name().to_string(),
+        name: metric.name().to_string(),
+        unit: metric.unit().to_string(),
+        base_values: sweep.base_values(),
+        nominal: if monte_carlo {
+            nominal_metrics(sweep).and_then(|m| metric.value(&m))
+        } else {
+            None
+        },
+        settle: metric == Metric::SettleTimeS1 || metric == Metric::SettleTimeS2,
+    };
+    figure_png(path, &fig, cells)
+}
+
+/// The figure of `fig`'s metric: a heatmap (two axes), a line (one axis) or a histogram
+/// (Monte Carlo). `cells` holds one entry per run, in run order.
+pub fn figure_png(path: &Path, fig: &MetricFigure, cells: &[Cell]) -> Result<()> {
+    match fig.plan {
+        Plan::Grid(axes) if axes.len() == 2 => heatmap(path, fig, axes, cells),
+        Plan::Grid(axes) => line(path, fig, &axes[0], cells),
+        Plan::MonteCarlo { .. } => histogram(path, fig, cells),
     }
 }
 
@@ -52,20 +95,14 @@ fn grid_axis(axis: &Axis) -> GridAxis {
 }
 
 /// A heatmap of `metric` over a two-axis grid: the first axis across, the second up.
-fn heatmap(
-    path: &Path,
-    sweep: &Sweep,
-    axes: &[Axis],
-    metric: Metric,
-    cells: &[Cell],
-) -> Result<()> {
+fn heatmap(path: &Path, fig: &MetricFigure, axes: &[Axis], cells: &[Cell]) -> Result<()> {
     let (ax, ay) = (&axes[0], &axes[1]);
     let colors = ColorScale::of(cells.iter().filter_map(|c| match c {
         Cell::Value(v) => Some(*v),
         _ => None,
     }));
     let (failed, null) = counts(cells);
-    let base = sweep.base_values();
+    let base = &fig.base_values;
     let mut marks = Vec::new();
     // The base setup (the paper's setting for a preset), framed where it lies within the grid.
     if let (Some(x), Some(y)) = (
@@ -74,14 +111,14 @@ fn heatmap(
     ) {
         marks.extend(base_marks((x, y)));
     }
-    let settle = metric == Metric::SettleTimeS1 || metric == Metric::SettleTimeS2;
+    let settle = fig.settle;
     let map = Heatmap {
         title: format!(
             "{} over {} x {} ({}, {} runs)",
-            label_of(metric),
+            fig.label(),
             ax.path,
             ay.path,
-            sweep.base().scenario.name(),
+            fig.scenario,
             cells.len()
         ),
         x: grid_axis(ax),
@@ -99,9 +136,9 @@ fn heatmap(
         marks,
         key: Key::Bar {
             caption: if colors.log {
-                format!("{} (log scale)", metric.unit())
+                format!("{} (log scale)", fig.unit)
             } else {
-                metric.unit().to_string()
+                fig.unit.clone()
             },
         },
         notes: vec![
@@ -124,7 +161,7 @@ fn heatmap(
 }
 
 /// A line of `metric` over a one-axis grid, the base setup dashed.
-fn line(path: &Path, sweep: &Sweep, axis: &Axis, metric: Metric, cells: &[Cell]) -> Result<()> {
+fn line(path: &Path, fig: &MetricFigure, axis: &Axis, cells: &[Cell]) -> Result<()> {
     let (failed, null) = counts(cells);
     let points: Vec<(f64, f64)> = cells
         .iter()
@@ -139,13 +176,13 @@ fn line(path: &Path, sweep: &Sweep, axis: &Axis, metric: Metric, cells: &[Cell])
             "{} runs: {failed} failed, {null} null (not drawn)",
             cells.len()
         ),
-        label_of(metric),
+        fig.label(),
     );
     chart.x_label = format!("{}{}", axis.path, spacing_note(axis));
     chart
         .lines
-        .push(Line::solid(metric.name(), palette::BLUE, points).width(3.0));
-    if let Some(b) = sweep.base_values()[0] {
+        .push(Line::solid(fig.name.clone(), palette::BLUE, points).width(3.0));
+    if let Some(b) = fig.base_values.first().copied().flatten() {
         // Across the whole y range (a flat metric gave a line of no height).
         let (lo, hi) = chart.y_span();
         chart.lines.push(Line::dashed(
@@ -156,12 +193,7 @@ fn line(path: &Path, sweep: &Sweep, axis: &Axis, metric: Metric, cells: &[Cell])
     }
     figure(
         path,
-        &format!(
-            "{} over {} ({})",
-            label_of(metric),
-            axis.path,
-            sweep.base().scenario.name()
-        ),
+        &format!("{} over {} ({})", fig.label(), axis.path, fig.scenario),
         &[chart],
         1300,
         800,
@@ -169,7 +201,7 @@ fn line(path: &Path, sweep: &Sweep, axis: &Axis, metric: Metric, cells: &[Cell])
 }
 
 /// A histogram of `metric` over the runs of a Monte Carlo sweep, the base setup's value dashed.
-fn histogram(path: &Path, sweep: &Sweep, metric: Metric, cells: &[Cell]) -> Result<()> {
+fn histogram(path: &Path, fig: &MetricFigure, cells: &[Cell]) -> Result<()> {
     let values: Vec<f64> = cells
         .iter()
         .filter_map(|c| match c {
@@ -178,7 +210,7 @@ fn histogram(path: &Path, sweep: &Sweep, metric: Metric, cells: &[Cell]) -> Resu
         })
         .collect();
     let (failed, null) = counts(cells);
-    let nominal = nominal_metrics(sweep).and_then(|m| metric.value(&m));
+    let nominal = fig.nominal;
     let mut lo = values.iter().copied().fold(f64::INFINITY, f64::min);
     let mut hi = values.iter().copied().fold(f64::NEG_INFINITY, f64::max);
     if let Some(n) = nominal {
@@ -204,11 +236,11 @@ fn histogram(path: &Path, sweep: &Sweep, metric: Metric, cells: &[Cell]) -> Resu
         format!(
             "{} drawn; {failed} failed and {null} null not drawn; sampled: {}",
             values.len(),
-            sweep.paths().join(", ")
+            fig.paths.join(", ")
         ),
         "runs",
     );
-    chart.x_label = label_of(metric);
+    chart.x_label = fig.label();
     chart.x_range = Some((lo, hi));
     chart.y_range = Some((0.0, top));
     chart.bars.push(Bars {
@@ -236,9 +268,9 @@ fn histogram(path: &Path, sweep: &Sweep, metric: Metric, cells: &[Cell]) -> Resu
         path,
         &format!(
             "{} over {} Monte Carlo runs ({})",
-            label_of(metric),
+            fig.label(),
             cells.len(),
-            sweep.base().scenario.name()
+            fig.scenario
         ),
         &[chart],
         1300,

@@ -79,6 +79,29 @@ impl ArmSweep {
         &self.paths
     }
 
+    /// The plan.
+    pub fn plan(&self) -> &Plan {
+        &self.plan
+    }
+
+    /// The base's value of each varied path (`a.b[i]` for one element), where it is a number.
+    pub fn base_values(&self) -> Vec<Option<f64>> {
+        self.paths
+            .iter()
+            .map(|p| {
+                let (name, index) = match p.split_once('[') {
+                    Some((n, rest)) => (n, rest.trim_end_matches(']').parse::<usize>().ok()),
+                    None => (p.as_str(), None),
+                };
+                let v = super::params::get_path(&self.base, name)?;
+                match index {
+                    Some(i) => v.get(i)?.as_f64(),
+                    None => v.as_f64(),
+                }
+            })
+            .collect()
+    }
+
     /// The varied values of run `index`: the grid's (the last axis fastest) or the draws of
     /// SplitMix64 seeded with `seed + index`.
     pub fn values(&self, index: u64) -> Vec<f64> {
