@@ -13,6 +13,7 @@ Torque = Union[FloatArray, Sequence[float], Mapping[str, Any]]
 
 SCENARIOS: Tuple[str, str, str, str]
 ARM_SCENARIOS: Tuple[str, ...]
+SHIPPED_ARMS: Tuple[str, ...]
 
 class SimulationError(RuntimeError):
     """A run that could not start or go on: unreachable start, singular pose, divergence."""
@@ -21,7 +22,12 @@ class ControllerError(RuntimeError):
     """Your controller raised or returned a torque of the wrong shape; names the time."""
 
 class Observation:
-    """What your controller sees at one instant; SI units, vectors 1-D, matrices 2-D."""
+    """What your controller sees at one instant; SI units, vectors 1-D, matrices 2-D.
+
+    Planar arm: q, qd (2), x ... fe (2), J and Jdot (2 x 2). URDF arm: q, qd (n), x ... fe (the
+    tool's 3 translational axes, world frame), J and Jdot (6 x n: linear rows, then angular),
+    M_hat and C_hat (n x n), G_hat (n), p_hat (10 n), W (n x 10 n), and ``pose`` with R, R_d,
+    omega, e_o, e_o_dot and task_rows."""
 
     fields: List[str]
     @property
@@ -64,6 +70,8 @@ class Observation:
     def G_hat(self) -> FloatArray: ...
     @property
     def p_hat(self) -> FloatArray: ...
+    @property
+    def pose(self) -> Dict[str, FloatArray]: ...
     def W(self, qd_r: Sequence[float], qdd_r: Sequence[float]) -> FloatArray: ...
 
 Controller = Callable[[Observation], Torque]
