@@ -112,10 +112,13 @@ fn the_torque_is_held_between_ticks_and_the_seed_decides_the_bits() {
     assert_eq!(a.columns.len(), base_width(n) + 5 * n);
 }
 
+/// What the law saw at one call: `t`, the measured `q` and `Fe`.
+type Seen = (f64, Vec<f64>, Vec<f64>);
+
 /// A law that records what it observes, then runs the built-in (47).
 struct Spy {
     inner: SerialRobust,
-    seen: Mutex<Vec<(f64, Vec<f64>, Vec<f64>)>>,
+    seen: Mutex<Vec<Seen>>,
 }
 
 impl Controller<Serial> for Spy {
@@ -128,7 +131,7 @@ impl Controller<Serial> for Spy {
 }
 
 /// The run of `p` under the spy, and what it saw at the ticks.
-fn spied(p: &ArmParams) -> (Vec<Vec<f64>>, Vec<(f64, Vec<f64>, Vec<f64>)>) {
+fn spied(p: &ArmParams) -> (Vec<Vec<f64>>, Vec<Seen>) {
     let mut lp = ArmLoop::new(p, None).unwrap();
     let q0 = lp.initial_state()[..7].to_vec();
     let spy = Arc::new(Spy {

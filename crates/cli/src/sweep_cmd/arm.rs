@@ -140,7 +140,7 @@ fn metric_cells(header: &str, rows: &[String], name: &str) -> Result<Vec<Cell>> 
             let f: Vec<&str> = r.trim_end().splitn(cols.len(), ',').collect();
             match (f.get(at), f.last()) {
                 (_, Some(e)) if f.len() == cols.len() && !e.is_empty() => Cell::Failed,
-                (Some(v), _) if v.is_empty() => Cell::Null,
+                (Some(&""), _) => Cell::Null,
                 (Some(v), _) => v.parse().map_or(Cell::Failed, Cell::Value),
                 _ => Cell::Failed,
             }

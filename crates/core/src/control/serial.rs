@@ -15,6 +15,9 @@
 //! tau = W p^ + J^T Fe + gamma M^ S_q + u + u_r                                   (47)
 //! ```
 
+// Index loops mirror the equations' subscripts (and run over several arrays at once).
+#![allow(clippy::needless_range_loop)]
+
 use std::fmt;
 use std::sync::{Arc, Mutex, MutexGuard};
 
