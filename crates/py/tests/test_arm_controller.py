@@ -115,9 +115,12 @@ def test_a_failing_law_on_an_arm_names_the_time_and_the_problem():
     assert isinstance(e.value.__cause__, RuntimeError)
     with pytest.raises(il.ControllerError, match="expected 7"):
         il.simulate("panda-free", controller=lambda obs: np.zeros(2))
-    s = il.Stepper("panda-free", controller=lambda obs: [float("nan")] * 7)
-    with pytest.raises(il.ControllerError, match="finite"):
-        s.advance(1)
+    # A Stepper checks its start with the law: a NaN torque stops it there, at t = 0.
+    with pytest.raises(il.ControllerError, match=r"t = 0\.0000 s.*finite"):
+        il.Stepper("panda-free", controller=lambda obs: [float("nan")] * 7)
+    s = il.Stepper("panda-free", controller=lambda obs: obs.G_hat if obs.t < 0.003 else [1e400] * 7)
+    with pytest.raises(il.ControllerError, match=r"t = 0\.00[34]"):
+        s.advance(10)
 
 
 def test_a_law_on_an_arm_stepper_is_simulates():
@@ -154,3 +157,26 @@ def test_estimate_urdf_as_a_path_is_the_clis(cli, tmp_path):
     # A shipped name stays a name.
     assert il.simulate({"scenario": "panda-free", "sim": {"duration": 0.05},
                         "estimate": {"urdf": "panda"}}).to_csv()
+
+
+def test_the_sampled_loop_of_an_arm_is_the_clis(cli):
+    p = {"scenario": "panda-free", "sim": {"duration": 0.2}, "controller": {"rate_hz": 500},
+         "sensor": {"position_noise": 1e-5, "seed": 4}}
+    want = cli("run", "-s", "panda-free", "--set", "sim.duration=0.2", "--set",
+               "controller.rate_hz=500", "--set", "sensor.position_noise=1e-5", "--set",
+               "sensor.seed=4", "--csv", "-")
+    assert il.simulate(p).to_csv() == want
+    assert il.simulate(p).to_csv() != il.simulate(dict(p, sensor={"seed": 4})).to_csv()
+    # A Python law runs at the ticks only: 500 Hz at dt = 1e-3 is a tick every 2 steps, 101 in
+    # 0.2 s with the last sample's, and one more call when the loop checks its start.
+    calls = []
+
+    def law(obs):
+        calls.append(obs.t)
+        return obs.G_hat
+
+    il.simulate(p, controller=law)
+    assert len(calls) == 102
+    assert calls[1:] == pytest.approx([0.002 * k for k in range(101)], abs=1e-12)
+    with pytest.raises(ValueError, match="sensor.position_noise"):
+        il.simulate({"scenario": "panda-free", "sensor": {"position_noise": 1e-5}})
