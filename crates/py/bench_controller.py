@@ -52,3 +52,21 @@ print(f"built-in (47): {builtin * 1e3:.1f} ms for the 5 s run")
 for name, law in [("constant", constant), ("small numpy law", small), ("(47) in numpy", forty_seven(p["controller"]))]:
     t = best(lambda: il.simulate(p, controller=law))
     print(f"{name}: {t:.3f} s for the 5 s run, {(t - builtin) / calls * 1e6:.2f} us per evaluation")
+
+# The Panda (docs/model.md §18), 1 s of panda-free at its dt = 1e-3 (4,002 calls: four stages per
+# step, the final instant and the start's check): a law that returns G^, and the numpy (47) with
+# J+ and the null-space posture of crates/py/tests/test_arm_controller.py.
+import pathlib  # noqa: E402
+import sys  # noqa: E402
+
+sys.path.insert(0, str(pathlib.Path(__file__).resolve().parent / "tests"))
+from test_arm_controller import student_47  # noqa: E402
+
+a = il.params("panda-free")
+a["sim"]["duration"] = 1.0
+calls = 4 * 1000 + 2
+builtin = best(lambda: il.simulate(a))
+print(f"Panda, built-in (47): {builtin * 1e3:.1f} ms for the 1 s run")
+for name, law in [("G_hat", lambda o: o.G_hat), ("(47) in numpy", student_47(a))]:
+    t = best(lambda: il.simulate(a, controller=law))
+    print(f"Panda, {name}: {t:.3f} s for the 1 s run, {t / calls * 1e6:.1f} us per evaluation (all of it)")
