@@ -174,7 +174,7 @@ impl Observation {
     fn qd<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
         self.block(py, 1)
     }
-    /// End-effector position X, m.
+    /// End-effector position X, m (a URDF arm's: the tool's 3 translational axes, world frame).
     #[getter]
     fn x<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
         self.block(py, 2)
@@ -219,12 +219,13 @@ impl Observation {
     fn fe<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
         self.block(py, 10)
     }
-    /// The Jacobian J, m/rad.
+    /// The Jacobian J: 2 x 2 for the planar arm; 6 x n for a URDF arm (linear rows, then
+    /// angular, world frame).
     #[getter(J)]
     fn jacobian<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
         self.block(py, 11)
     }
-    /// Jdot along qd, m/(rad s).
+    /// Jdot along qd, of J's shape.
     #[getter(Jdot)]
     fn jacobian_dot<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
         self.block(py, 12)
