@@ -1,6 +1,7 @@
 //! The address bar's one writer: one effect over everything the URL holds (the parameters or the
 //! URDF arm's fields ([`crate::robot::url`]), the
-//! Sweep panel's settings once they are in the URL, the lesson step, presenter mode and the
+//! Sweep panel's settings once they are in the URL, the lesson step and its variant's seed,
+//! presenter mode and the
 //! mode) writes the whole query ([`query::compose`]). A change of the parameters alone is written
 //! once the page has been quiet for [`DELAY_MS`] (a slider sends many); a change of the rest (a
 //! lesson step, presenter mode, the mode, a sweep setting) at once. Nothing else in the page
@@ -39,6 +40,7 @@ fn page_keys(lab: Lab) -> PageQuery {
             .and_then(|a| lessons::list().get(a.lesson))
             .map(|l| l.name.clone()),
         step: at.map(|a| a.step + 1),
+        seed: at.and_then(|a| a.seed),
         present: lab.present.get(),
         hands_on: lab.mode.get() == PageMode::HandsOn,
     }

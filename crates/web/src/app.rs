@@ -82,7 +82,7 @@ pub fn start() {
                 runner.begin();
                 // A lesson step from the URL sets its own parameters and mode.
                 match &page.lesson {
-                    Some(name) => open_named(lab, runner, live, name, page.step),
+                    Some(name) => open_named(lab, runner, live, name, page.step, page.seed),
                     None if page.hands_on => set_mode(lab, live, PageMode::HandsOn),
                     None => {}
                 }

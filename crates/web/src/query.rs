@@ -94,9 +94,9 @@ fn short(s: &str) -> String {
     t
 }
 
-/// The query's keys that are the page's own, not parameters: the lesson step, presenter mode
-/// and the mode (`?lesson=NAME&step=N`, `?present=1`, `?mode=hands-on`).
-pub const PAGE_KEYS: [&str; 4] = ["lesson", "step", "present", "mode"];
+/// The query's keys that are the page's own, not parameters: the lesson step and its variant,
+/// presenter mode and the mode (`?lesson=NAME&step=N&seed=N`, `?present=1`, `?mode=hands-on`).
+pub const PAGE_KEYS: [&str; 5] = ["lesson", "step", "seed", "present", "mode"];
 
 /// The page's own keys of a query.
 #[derive(Clone, Debug, Default, PartialEq, Eq)]
@@ -105,6 +105,8 @@ pub struct PageQuery {
     pub lesson: Option<String>,
     /// `step=N`, counted from 1.
     pub step: Option<usize>,
+    /// `seed=N`: the lesson's variant (`crate::lessons::variant`).
+    pub seed: Option<u64>,
     /// `present=1`.
     pub present: bool,
     /// `mode=hands-on`.
@@ -123,6 +125,7 @@ pub fn page(pairs: &[(String, String)]) -> PageQuery {
     PageQuery {
         lesson: get("lesson").map(str::to_string),
         step: get("step").and_then(|v| v.trim().parse().ok()),
+        seed: get("seed").and_then(|v| v.trim().parse().ok()),
         present: matches!(get("present"), Some("1" | "true" | "")),
         hands_on: get("mode") == Some("hands-on"),
     }
@@ -139,6 +142,7 @@ pub fn compose(params: &str, sections: &str, keys: &PageQuery) -> String {
     let values = [
         keys.lesson.clone(),
         keys.step.map(|n| n.to_string()),
+        keys.seed.map(|n| n.to_string()),
         keys.present.then(|| "1".to_string()),
         keys.hands_on.then(|| "hands-on".to_string()),
     ];
@@ -292,17 +296,18 @@ mod tests {
     #[test]
     fn the_page_keys_are_not_parameters_and_are_kept() {
         let (p, m) =
-            read_str("scenario=paper-3&lesson=contact-force&step=2&present=1&mode=hands-on");
+            read_str("scenario=paper-3&lesson=contact-force&step=2&seed=7&present=1&mode=hands-on");
         assert!(m.is_empty(), "{m:?}");
         assert_eq!(p.scenario, Scenario::Paper3);
         let q = page(&pairs(
-            "?lesson=contact-force&step=2&present=1&mode=hands-on",
+            "?lesson=contact-force&step=2&seed=7&present=1&mode=hands-on",
         ));
         assert_eq!(
             q,
             PageQuery {
                 lesson: Some("contact-force".into()),
                 step: Some(2),
+                seed: Some(7),
                 present: true,
                 hands_on: true
             }
@@ -312,12 +317,13 @@ mod tests {
         let url = compose("scenario=paper-1", "sweep.mode=montecarlo", &q);
         assert_eq!(
             url,
-            "scenario=paper-1&sweep.mode=montecarlo&lesson=contact-force&step=2&present=1&mode=hands-on"
+            "scenario=paper-1&sweep.mode=montecarlo&lesson=contact-force&step=2&seed=7&present=1&mode=hands-on"
         );
         assert_eq!(page(&pairs(&url)), q);
         let closed = PageQuery {
             lesson: None,
             step: None,
+            seed: None,
             ..q
         };
         assert_eq!(

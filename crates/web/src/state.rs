@@ -100,21 +100,31 @@ impl Views {
     }
 }
 
-/// The lesson step on screen: which lesson, which step, and the answer picked (counted from 0).
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+/// The lesson step on screen: which lesson (and its variant), which step, and the answer picked
+/// (counted from 0) or the number typed.
+#[derive(Clone, Copy, Debug, PartialEq)]
 pub struct LessonAt {
     /// Index into [`lessons::list`].
     pub lesson: usize,
     /// Index of the step.
     pub step: usize,
-    /// The choice picked, once picked.
+    /// The choice picked, once picked (for a numeric prediction: 0 once a number is typed).
     pub picked: Option<usize>,
+    /// The variant's seed (`?seed=N`), if any ([`lessons::variant`]).
+    pub seed: Option<u64>,
+    /// The number typed, for a numeric prediction.
+    pub typed: Option<f64>,
 }
 
 impl LessonAt {
+    /// The lesson (its variant).
+    pub fn lesson(&self) -> Option<&'static lessons::Lesson> {
+        lessons::get(self.lesson, self.seed)
+    }
+
     /// The step's data.
     pub fn step(&self) -> Option<&'static Step> {
-        lessons::list().get(self.lesson)?.steps.get(self.step)
+        self.lesson()?.steps.get(self.step)
     }
 }
 

@@ -359,8 +359,14 @@ pub struct LessonStep<'a> {
     pub step: usize,
     /// The choice picked, counted from 1.
     pub picked: Option<usize>,
-    /// The right choice, counted from 1.
+    /// The right choice, counted from 1 (0 for a numeric prediction or a task).
     pub answer: usize,
+    /// The variant's seed, if any.
+    pub seed: Option<u64>,
+    /// `choice`, `numeric` or `task`.
+    pub kind: &'a str,
+    /// The number typed, for a numeric prediction.
+    pub typed: Option<f64>,
     /// `runs` or `hands-on`.
     pub mode: &'a str,
     /// Whether the highlighted plots are veiled until the pick.

@@ -23,10 +23,13 @@
 
 pub mod check;
 pub mod explain;
+pub mod grade;
+pub mod score;
 #[cfg(test)]
 mod tests;
 #[cfg(test)]
 mod validate;
+pub mod variant;
 
 use std::collections::BTreeMap;
 use std::sync::OnceLock;
@@ -36,6 +39,7 @@ use serde::Deserialize;
 use serde_json::Value;
 
 pub use check::{Check, Expr, Judged, Outcome};
+pub use variant::Range;
 
 /// Every lesson file, in the order of the list: `(file name, text)`.
 pub const FILES: &[(&str, &str)] = &[
@@ -122,6 +126,11 @@ pub struct Lesson {
     /// page's "Teacher" switch and on the printable page.
     #[serde(default)]
     pub teacher: String,
+    /// What a seed (`?lesson=NAME&seed=N`) draws, each within its range: a dotted parameter
+    /// (set over every step's setup) or `check.NAME.min` / `check.NAME.max` (a bound of every
+    /// check named `NAME`: a design task's target). See [`variant`].
+    #[serde(default)]
+    pub variants: BTreeMap<String, Range>,
     /// Its steps, in order.
     pub steps: Vec<Step>,
 }
@@ -154,16 +163,27 @@ pub struct Step {
     pub question: Question,
 }
 
-/// A predict-then-reveal question.
+/// A predict-then-reveal question: multiple choice (`choices` and `answer`), a numeric
+/// prediction (`numeric`) or a design task (`task`).
 #[derive(Clone, Debug, Deserialize, PartialEq)]
 #[serde(deny_unknown_fields)]
 pub struct Question {
     /// The question.
     pub prompt: String,
-    /// The answers to pick from (two to five), each a claim about the answer's run.
+    /// The answers to pick from (two to five), each a claim about the answer's run; none for a
+    /// numeric prediction or a design task.
+    #[serde(default)]
     pub choices: Vec<Choice>,
     /// The right one, counted from 1: the one choice whose checks all hold on the answer's run.
+    #[serde(default)]
     pub answer: usize,
+    /// A numeric prediction: the student types a number, graded against a check's value on
+    /// the answer's run.
+    #[serde(default)]
+    pub numeric: Option<Numeric>,
+    /// A design task: the student tunes the controls, graded by checks on the student's own run.
+    #[serde(default)]
+    pub task: Option<Task>,
     /// What the run shows, said after the pick: a template whose `{name}` placeholders are the
     /// values of the named checks ([`explain`]).
     pub explain: String,
@@ -179,8 +199,75 @@ pub struct Question {
     /// hold on it. Only with a reveal.
     #[serde(default)]
     pub setup_checks: Vec<Check>,
-    /// The run a wrong choice describes, on which an answer's check fails.
+    /// The run a wrong choice describes, on which an answer's check fails (for a numeric
+    /// prediction: a run whose value lies outside the tolerance; for a task: a run that misses
+    /// a goal, by default the setup's).
+    #[serde(default)]
     pub counterfactual: Counterfactual,
+}
+
+/// The kinds of question.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Kind {
+    /// Pick one of the choices.
+    Choice,
+    /// Type a number.
+    Numeric,
+    /// Tune the run until its goals hold.
+    Task,
+}
+
+impl Question {
+    /// Its kind.
+    pub fn kind(&self) -> Kind {
+        if self.task.is_some() {
+            Kind::Task
+        } else if self.numeric.is_some() {
+            Kind::Numeric
+        } else {
+            Kind::Choice
+        }
+    }
+}
+
+/// A numeric prediction: the value of `check` (its `what`, with a `name` to quote and no
+/// bounds) on the answer's run, to within `tolerance` (in the check's unit) or
+/// `relative` (a fraction of the value), whichever is wider.
+#[derive(Clone, Debug, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct Numeric {
+    /// What the number is.
+    pub check: Check,
+    /// The absolute tolerance, in the check's unit.
+    #[serde(default)]
+    pub tolerance: f64,
+    /// The relative tolerance, a fraction of the value.
+    #[serde(default)]
+    pub relative: f64,
+    /// The unit the student types the number in (`N`, `mm`, `s`).
+    #[serde(default)]
+    pub unit: String,
+}
+
+/// A design task: goals the student's own run must meet, and a solution (dotted parameters over
+/// the setup) on whose run they hold.
+#[derive(Clone, Debug, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct Task {
+    /// The goals, each a check on the student's run.
+    pub goals: Vec<Goal>,
+    /// A solution: its run (the answer's run) meets every goal.
+    pub solution: BTreeMap<String, Value>,
+}
+
+/// One goal of a design task.
+#[derive(Clone, Debug, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct Goal {
+    /// What it measures, for the student ("the overshoot of x1, %").
+    pub text: String,
+    /// The claim about the student's run.
+    pub check: Check,
 }
 
 /// One answer to pick: its text, and the checks that make it true of a run.
@@ -289,9 +376,13 @@ impl Step {
         build(&self.setup, &BTreeMap::new())
     }
 
-    /// The parameters once the question is answered (the setup and the reveal).
+    /// The parameters once the question is answered (the setup and the reveal; for a design
+    /// task, the setup and the solution).
     pub fn revealed(&self) -> Result<Params, ParamError> {
-        build(&self.setup, &self.question.reveal)
+        match &self.question.task {
+            Some(t) => build(&self.setup, &t.solution),
+            None => build(&self.setup, &self.question.reveal),
+        }
     }
 
     /// The parameters of the counterfactual run (the setup and its `set`).
@@ -314,7 +405,9 @@ impl Step {
     /// Whether the highlighted plots are veiled until the pick: the question reveals nothing by
     /// new parameters or by a hands-on pull, so the run on screen already shows the answer.
     pub fn veils(&self) -> bool {
-        self.question.reveal.is_empty() && self.question.pull.is_none()
+        self.question.reveal.is_empty()
+            && self.question.pull.is_none()
+            && self.question.kind() != Kind::Task
     }
 
     /// Whether presenter mode shows the control of `name` (a slider path, a switch id or a
@@ -333,10 +426,13 @@ impl Step {
     /// Every named check of the question, with the run it is measured on: the answer's checks
     /// on the answer's run, the setup's checks on the setup's.
     pub fn named_checks(&self) -> impl Iterator<Item = (&str, &Check, Which)> {
+        let q = &self.question;
         let answer = self
             .answer()
             .into_iter()
             .flat_map(|c| &c.checks)
+            .chain(q.numeric.iter().map(|n| &n.check))
+            .chain(q.task.iter().flat_map(|t| t.goals.iter().map(|g| &g.check)))
             .map(|c| (c, Which::Answer));
         let setup = self.question.setup_checks.iter().map(|c| (c, Which::Setup));
         answer
@@ -364,21 +460,46 @@ impl StepRuns {
     }
 }
 
-/// The explanation of step `step` of lesson `lesson` (indices) as the page shows it: the
-/// template filled in from the step's runs, simulated on the first call and kept.
-pub fn explained(lesson: usize, step: usize) -> Result<String, String> {
+/// Lesson `lesson` (an index) as the student gets it: its variant of `seed` (see [`variant`]),
+/// or the lesson as written without a seed or variants. Each variant is drawn once and kept.
+pub fn get(lesson: usize, seed: Option<u64>) -> Option<&'static Lesson> {
     thread_local! {
-        static DONE: std::cell::RefCell<BTreeMap<(usize, usize), Result<String, String>>> =
+        static DRAWN: std::cell::RefCell<BTreeMap<(usize, u64), &'static Lesson>> =
             const { std::cell::RefCell::new(BTreeMap::new()) };
     }
-    if let Some(done) = DONE.with(|d| d.borrow().get(&(lesson, step)).cloned()) {
+    let l = list().get(lesson)?;
+    let Some(seed) = seed.filter(|_| !l.variants.is_empty()) else {
+        return Some(l);
+    };
+    if let Some(v) = DRAWN.with(|d| d.borrow().get(&(lesson, seed)).copied()) {
+        return Some(v);
+    }
+    // The tests draw every lesson's variants; one that fails here falls back to the lesson.
+    let v: &'static Lesson = match l.variant(seed) {
+        Ok(v) => Box::leak(Box::new(v)),
+        Err(_) => l,
+    };
+    DRAWN.with(|d| d.borrow_mut().insert((lesson, seed), v));
+    Some(v)
+}
+
+/// The explanation of step `step` of lesson `lesson` (indices; its variant of `seed`) as the
+/// page shows it: the template filled in from the step's runs, simulated on the first call and
+/// kept.
+pub fn explained(lesson: usize, step: usize, seed: Option<u64>) -> Result<String, String> {
+    /// The explanations rendered: (lesson, step, seed) to the text.
+    type Done = BTreeMap<(usize, usize, Option<u64>), Result<String, String>>;
+    thread_local! {
+        static DONE: std::cell::RefCell<Done> =
+            const { std::cell::RefCell::new(BTreeMap::new()) };
+    }
+    if let Some(done) = DONE.with(|d| d.borrow().get(&(lesson, step, seed)).cloned()) {
         return done;
     }
-    let text = list()
-        .get(lesson)
+    let text = get(lesson, seed)
         .and_then(|l| l.steps.get(step))
         .ok_or_else(|| format!("no step {} in lesson {}", step + 1, lesson + 1))
         .and_then(explain::explain);
-    DONE.with(|d| d.borrow_mut().insert((lesson, step), text.clone()));
+    DONE.with(|d| d.borrow_mut().insert((lesson, step, seed), text.clone()));
     text
 }

@@ -551,21 +551,67 @@ fn every_question_discriminates() {
     for l in list() {
         for (i, s) in l.steps.iter().enumerate() {
             let at = format!("{} step {}", l.name, i + 1);
-            let q = &s.question;
-            let runs = match s.runs() {
-                Ok(r) => r,
+            step_failures(&at, s, &mut failures);
+        }
+    }
+    assert!(failures.is_empty(), "{failures:#?}");
+}
+
+/// Every lesson with variants discriminates on the variants of seeds 1 to 3 too, and its seeds
+/// draw different numbers.
+#[test]
+fn every_variant_discriminates() {
+    let mut failures = Vec::new();
+    let mut varied = 0;
+    for l in list().iter().filter(|l| !l.variants.is_empty()) {
+        varied += 1;
+        let drawn: std::collections::BTreeSet<String> = (1..=8)
+            .map(|seed| format!("{:?}", l.drawn(seed).unwrap()))
+            .collect();
+        assert!(drawn.len() > 1, "{}: the seeds all draw the same", l.name);
+        for seed in 1..=3 {
+            let v = match l.variant(seed) {
+                Ok(v) => v,
                 Err(e) => {
-                    failures.push(format!("{at}: {e}"));
+                    failures.push(format!("{} seed {seed}: {e}", l.name));
                     continue;
                 }
             };
+            println!("{} seed {seed}: {:?}", l.name, l.drawn(seed).unwrap());
+            for (i, s) in v.steps.iter().enumerate() {
+                let at = format!("{} seed {seed} step {}", l.name, i + 1);
+                step_failures(&at, s, &mut failures);
+            }
+        }
+    }
+    assert!(varied >= 2, "at least two lessons have variants");
+    assert!(failures.is_empty(), "{failures:#?}");
+}
+
+/// What is wrong with a step's question on its runs (see [`every_question_discriminates`]).
+fn step_failures(at: &str, s: &Step, failures: &mut Vec<String>) {
+    let q = &s.question;
+    let runs = match s.runs() {
+        Ok(r) => r,
+        Err(e) => {
+            failures.push(format!("{at}: {e}"));
+            return;
+        }
+    };
+    match q.kind() {
+        Kind::Choice => {}
+        Kind::Numeric => return numeric_failures(at, s, &runs, failures),
+        Kind::Task => return task_failures(at, s, &runs, failures),
+    }
+    {
+        {
             let judge = |c: &Check, run: &Outcome| {
                 c.judge(run, &runs.setup)
                     .map_err(|e| format!("`{}`: {e}", c.what))
             };
             let Some(answer) = s.answer() else {
                 failures.push(format!("{at}: no answer"));
-                continue;
+                return;
             };
             for c in &answer.checks {
                 match judge(c, runs.answer()) {
@@ -638,14 +684,87 @@ fn every_question_discriminates() {
             }
         }
     }
-    assert!(failures.is_empty(), "{failures:#?}");
+}
+
+/// A numeric prediction: its value exists on the answer's run, the setup's checks hold, and the
+/// counterfactual run's value lies outside the tolerance (a student who predicted that run is
+/// graded wrong); the explanation renders.
+fn numeric_failures(at: &str, s: &Step, runs: &StepRuns, failures: &mut Vec<String>) {
+    let q = &s.question;
+    let Some(n) = &q.numeric else { return };
+    for c in &q.setup_checks {
+        match c.judge(&runs.setup, &runs.setup) {
+            Ok(j) if j.holds => {}
+            Ok(j) => failures.push(format!("{at}: setup: `{}`: {}", c.what, j.why)),
+            Err(e) => failures.push(format!("{at}: setup: {e}")),
+        }
+    }
+    let (answer, cf) = match (n.value(runs.answer()), n.value(runs.counterfactual())) {
+        (Ok(a), Ok(c)) => (a, c),
+        (a, c) => {
+            failures.push(format!("{at}: numeric: answer {a:?}, counterfactual {c:?}"));
+            return;
+        }
+    };
+    let graded = n.grade(runs, answer).unwrap();
+    assert!(graded.right, "{at}: the run's own value is right");
+    let band = n.band(answer);
+    if (cf - answer).abs() <= band {
+        failures.push(format!(
+            "{at}: numeric: the counterfactual's {cf} is within {band} of the answer's {answer}: it does not discriminate"
+        ));
+    } else {
+        println!("{at}: numeric {answer} ± {band}, counterfactual {cf}");
+    }
+    match n.grade(runs, cf) {
+        Ok(g) if !g.right => {}
+        g => failures.push(format!(
+            "{at}: numeric: the counterfactual's value graded {g:?}"
+        )),
+    }
+    match explain::render(s, runs) {
+        Ok(text) => println!("{at}: explain: {text}"),
+        Err(e) => failures.push(format!("{at}: explain: {e}")),
+    }
+}
+
+/// A design task: every goal holds on the solution's run, and a goal fails on the
+/// counterfactual run (by default the setup's: the task is not met before the student tunes);
+/// the feedback names the goal missed; the explanation renders.
+fn task_failures(at: &str, s: &Step, runs: &StepRuns, failures: &mut Vec<String>) {
+    let Some(t) = &s.question.task else { return };
+    match t.grade(runs.answer()) {
+        Ok(goals) if goals.iter().all(|g| g.met) => {
+            for g in &goals {
+                println!("{at}: solution: {}", g.feedback);
+            }
+        }
+        Ok(goals) => failures.push(format!("{at}: the solution misses a goal: {goals:#?}")),
+        Err(e) => failures.push(format!("{at}: task: {e}")),
+    }
+    match t.grade(runs.counterfactual()) {
+        Ok(goals) if goals.iter().any(|g| !g.met) => {
+            for g in goals.iter().filter(|g| !g.met) {
+                assert!(g.feedback.contains("missed"), "{}", g.feedback);
+                println!("{at}: counterfactual: {}", g.feedback);
+            }
+        }
+        Ok(_) => failures.push(format!(
+            "{at}: every goal is met on the counterfactual run too: the task does not discriminate"
+        )),
+        Err(e) => failures.push(format!("{at}: task: {e}")),
+    }
+    match explain::render(s, runs) {
+        Ok(text) => println!("{at}: explain: {text}"),
+        Err(e) => failures.push(format!("{at}: explain: {e}")),
+    }
 }
 
 /// The page's explanation is the engine's, rendered from the same runs.
 #[test]
 fn the_page_shows_the_rendered_explanation() {
     let (i, l) = find("contact-force").unwrap();
-    let text = explained(i, 0).unwrap();
+    let text = explained(i, 0, None).unwrap();
     assert_eq!(Ok(text.clone()), explain::explain(&l.steps[0]));
     assert!(!text.contains('{'), "{text}");
     let runs = l.steps[0].runs().unwrap();
@@ -659,5 +778,144 @@ fn the_page_shows_the_rendered_explanation() {
         text.contains(&Format::parse(".3").unwrap().write(force)),
         "{text}: {force}"
     );
-    assert!(explained(99, 0).is_err());
+    assert!(explained(99, 0, None).is_err());
+}
+
+#[test]
+fn a_seed_draws_the_same_numbers_within_the_range() {
+    let r = Range {
+        min: 0.25,
+        max: 0.4,
+        step: 0.05,
+        steps: vec![],
+    };
+    assert_eq!(r.count(), Ok(4));
+    assert_eq!(r.at(3), 0.4);
+    let drawn: Vec<f64> = (0..64)
+        .map(|seed| variant::draw(seed, "check.settle.max", &r).unwrap())
+        .collect();
+    assert!(
+        drawn.iter().all(|v| [0.25, 0.3, 0.35, 0.4].contains(v)),
+        "{drawn:?}"
+    );
+    for v in [0.25, 0.3, 0.35, 0.4] {
+        assert!(drawn.contains(&v), "{v} is never drawn: {drawn:?}");
+    }
+    assert_eq!(
+        variant::draw(7, "check.settle.max", &r),
+        variant::draw(7, "check.settle.max", &r)
+    );
+    for bad in [(1.0, 0.0, 0.1), (0.0, 1.0, 0.0), (0.0, f64::NAN, 0.1)] {
+        let r = Range {
+            min: bad.0,
+            max: bad.1,
+            step: bad.2,
+            steps: vec![],
+        };
+        assert!(r.count().is_err(), "{bad:?}");
+    }
+    // A variant sets the drawn bound on its check and the drawn parameter in its steps only.
+    let (_, l) = find("damping-ratio").unwrap();
+    let v = l.variant(5).unwrap();
+    let d = l.drawn(5).unwrap();
+    let goal = |l: &Lesson| {
+        l.steps[3].question.task.as_ref().unwrap().goals[0]
+            .check
+            .max
+    };
+    assert_eq!(goal(&v), Some(d["check.settle.max"]));
+    assert_eq!(goal(l), Some(0.3));
+    let (_, c) = find("contact-force").unwrap();
+    let v = c.variant(5).unwrap();
+    let k = serde_json::json!(c.drawn(5).unwrap()["wall.stiffness"]);
+    assert_eq!(v.steps[7].setup.get("wall.stiffness"), Some(&k));
+    assert_eq!(v.steps[0].setup, c.steps[0].setup);
+    let mut bad = lesson("bad");
+    bad.variants.insert("check.nothing.max".into(), r);
+    assert!(bad.variant(1).unwrap_err().contains("no check named"));
+    assert!(problems_with(&bad, &[])
+        .iter()
+        .any(|p| p.contains("no check named")));
+}
+
+#[test]
+fn a_prediction_is_graded_within_its_tolerance() {
+    let (_, l) = find("contact-force").unwrap();
+    let s = &l.steps[7];
+    let n = s.question.numeric.as_ref().unwrap();
+    let runs = s.runs().unwrap();
+    let v = n.value(runs.answer()).unwrap();
+    let band = n.band(v);
+    assert!(band >= 0.005 && band >= 0.01 * v.abs());
+    assert!(n.grade(&runs, v + 0.99 * band).unwrap().right);
+    assert!(n.grade(&runs, v - 0.99 * band).unwrap().right);
+    assert!(!n.grade(&runs, v + 1.01 * band).unwrap().right);
+    assert!(
+        !n.grade(&runs, 5.0).unwrap().right,
+        "the paper's desired 5 N"
+    );
+    assert!(!n.grade(&runs, f64::NAN).unwrap().right);
+}
+
+#[test]
+fn a_task_says_which_goal_failed_and_by_how_much() {
+    let c = Check {
+        what: "eta_final".into(),
+        max: Some(5.0),
+        ..Check::default()
+    };
+    let judged = |v: Option<f64>, holds| Judged {
+        holds,
+        value: v,
+        why: "the run failed".into(),
+    };
+    assert_eq!(
+        grade::feedback("Overshoot, %", &c, &judged(Some(12.5), false)),
+        "Overshoot, %: 12.5 (at most 5.00): 7.50 too high, missed"
+    );
+    assert_eq!(
+        grade::feedback("Overshoot, %", &c, &judged(Some(1.0), true)),
+        "Overshoot, %: 1.00 (at most 5.00), met"
+    );
+    assert!(grade::feedback("x", &c, &judged(None, false)).ends_with("missed"));
+    let lo = Check {
+        min: Some(0.5),
+        ..c.clone()
+    };
+    assert!(grade::feedback("z", &lo, &judged(Some(0.2), false)).contains("0.300 too low"));
+    // On the damping-ratio task: the setup's run misses the settling goal, the solution meets it.
+    let (_, l) = find("damping-ratio").unwrap();
+    let s = &l.steps[3];
+    let t = s.question.task.as_ref().unwrap();
+    let runs = s.runs().unwrap();
+    let before = t.grade(&runs.setup).unwrap();
+    assert!(!before[0].met, "{before:?}");
+    assert!(t.grade(runs.answer()).unwrap().iter().all(|g| g.met));
+}
+
+#[test]
+fn scores_keep_the_first_answer_and_a_met_task() {
+    let mut s = score::Scores::default();
+    assert!(s.record("a", 1, false, false));
+    assert!(
+        !s.record("a", 1, true, false),
+        "a second pick does not count"
+    );
+    assert_eq!(s.of("a", 1), Some(0));
+    assert!(s.record("a", 2, false, true));
+    assert!(
+        s.record("a", 2, true, true),
+        "a task met at a later try counts"
+    );
+    assert!(!s.record("a", 2, false, true), "and is not lost");
+    let sum = s.summary("a", 3);
+    assert_eq!(
+        (sum.answered, sum.right, sum.state()),
+        (2, 1, "in progress")
+    );
+    assert_eq!(s.summary("b", 3).state(), "not started");
+    s.record("a", 3, true, false);
+    assert_eq!(s.summary("a", 3).state(), "done");
+    assert_eq!(score::Scores::parse(&s.text()), s);
+    assert_eq!(score::Scores::parse("{nonsense"), score::Scores::default());
 }

@@ -5,7 +5,8 @@
 use std::collections::BTreeSet;
 
 use super::explain::{self, is_param, Piece};
-use super::{Check, Expr, Lesson, Step, MAX_TEXT, PANELS};
+use super::variant::Key;
+use super::{Check, Expr, Kind, Lesson, Question, Step, MAX_TEXT, PANELS};
 
 /// The names the lessons may use: plots, controls and each plot's views.
 pub struct Names<'a> {
@@ -77,6 +78,41 @@ pub fn problems(l: &Lesson, names: &Names) -> Vec<String> {
     if l.steps.is_empty() || l.steps.len() > 8 {
         out.push(format!("{} steps: one to eight", l.steps.len()));
     }
+    for (key, range) in &l.variants {
+        if range.steps.iter().any(|k| *k == 0 || *k > l.steps.len()) {
+            out.push(format!(
+                "variants.{key}: steps {:?} are not all steps of the lesson",
+                range.steps
+            ));
+        }
+        if let Err(e) = range.count() {
+            out.push(format!("variants.{key}: {e}"));
+        }
+        match Key::parse(key) {
+            Err(e) => out.push(e),
+            Ok(Key::Param(path)) => {
+                // Both ends of the range must be valid parameters of every step.
+                for x in [range.min, range.max] {
+                    for st in &l.steps {
+                        let mut st = st.clone();
+                        st.setup.insert(path.to_string(), serde_json::json!(x));
+                        if let Err(e) = st.params() {
+                            out.push(format!("variants.{key} = {x}: {e}"));
+                        }
+                    }
+                }
+            }
+            Ok(Key::Bound(name, _)) => {
+                let named = l
+                    .steps
+                    .iter()
+                    .any(|s| s.named_checks().any(|(n, _, _)| n == name));
+                if !named {
+                    out.push(format!("variants.{key}: no check named `{name}`"));
+                }
+            }
+        }
+    }
     for (i, s) in l.steps.iter().enumerate() {
         let at = format!("step {}", i + 1);
         step_problems(s, names, &mut |m| out.push(format!("{at}: {m}")));
@@ -119,6 +155,94 @@ fn step_problems(s: &Step, names: &Names, out: &mut dyn FnMut(String)) {
         }
     }
     let q = &s.question;
+    let has_reveal = !q.reveal.is_empty();
+    if q.prompt.trim().is_empty() || q.explain.trim().is_empty() {
+        out("a prompt and an explanation".into());
+    }
+    if q.numeric.is_some() && q.task.is_some() {
+        out("a question is numeric or a task, not both".into());
+    }
+    if q.kind() != Kind::Choice && (!q.choices.is_empty() || q.answer != 0) {
+        out("a numeric prediction or a task has no choices and no answer".into());
+    }
+    match q.kind() {
+        Kind::Choice => choice_problems(q, has_reveal, out),
+        Kind::Numeric => {
+            let Some(n) = &q.numeric else { return };
+            check_problems_unbounded(&n.check, &mut |m| out(format!("numeric: {m}")));
+            if n.check.name.is_none() {
+                out("numeric: its check needs a name, for the explanation to quote".into());
+            }
+            let tol = [n.tolerance, n.relative];
+            if tol.iter().any(|t| !t.is_finite() || *t < 0.0) || tol.iter().all(|t| *t == 0.0) {
+                out("numeric: a tolerance or a relative tolerance, finite and positive".into());
+            }
+            if q.counterfactual.choice.is_some() {
+                out("numeric: the counterfactual names no choice".into());
+            }
+        }
+        Kind::Task => {
+            let Some(t) = &q.task else { return };
+            if has_reveal || q.pull.is_some() {
+                out("task: no reveal and no pull (its solution is the answer's run)".into());
+            }
+            if t.goals.is_empty() || t.solution.is_empty() {
+                out("task: goals and a solution".into());
+            }
+            for g in &t.goals {
+                if g.text.trim().is_empty() {
+                    out("task: a goal without text".into());
+                }
+                check_problems(&g.check, false, &mut |m| out(format!("task: {m}")));
+                if g.check.ratio_min.is_some()
+                    || g.check.ratio_max.is_some()
+                    || g.check.equals.is_some()
+                {
+                    out(format!(
+                        "task: `{}`: bounds only (no ratio, no `fails`)",
+                        g.check.what
+                    ));
+                }
+            }
+            if q.counterfactual.choice.is_some() {
+                out("task: the counterfactual names no choice".into());
+            }
+        }
+    }
+    if !q.setup_checks.is_empty() && !has_reveal {
+        out("setup_checks need a reveal (without one the setup's run is the answer's)".into());
+    }
+    for check in &q.setup_checks {
+        check_problems(check, false, &mut |m| out(format!("setup_checks: {m}")));
+        if check.name.is_none() {
+            out(format!(
+                "setup_checks: `{}` has no name: it is there to be quoted",
+                check.what
+            ));
+        }
+    }
+    let cf = &q.counterfactual;
+    match cf.choice {
+        _ if q.kind() != Kind::Choice => {}
+        Some(k) if k == 0 || k > q.choices.len() || k == q.answer => {
+            out(format!("counterfactual: choice {k} is not a wrong choice"))
+        }
+        None if !cf.set.is_empty() => out(
+            "counterfactual: `set` describes the run of a wrong choice: name it (`choice`)".into(),
+        ),
+        _ => {}
+    }
+    match (s.counterfactual(), s.revealed()) {
+        (Err(e), _) => out(format!("counterfactual: {e}")),
+        (Ok(c), Ok(a)) if c == a => {
+            out("counterfactual: the answer's own run (without a reveal it needs `set`)".into())
+        }
+        _ => {}
+    }
+    template_problems(s, out);
+}
+
+fn choice_problems(q: &Question, has_reveal: bool, out: &mut dyn FnMut(String)) {
     if q.choices.len() < 2 || q.choices.len() > 5 {
         out(format!("{} choices (two to five)", q.choices.len()));
     }
@@ -128,10 +252,6 @@ fn step_problems(s: &Step, names: &Names, out: &mut dyn FnMut(String)) {
             q.answer
         ));
     }
-    if q.prompt.trim().is_empty() || q.explain.trim().is_empty() {
-        out("a prompt and an explanation".into());
-    }
-    let has_reveal = !q.reveal.is_empty();
     for (k, c) in q.choices.iter().enumerate() {
         let at = format!("choice {}", k + 1);
         if c.text.trim().is_empty() {
@@ -150,36 +270,27 @@ fn step_problems(s: &Step, names: &Names, out: &mut dyn FnMut(String)) {
             }
         }
     }
-    if !q.setup_checks.is_empty() && !has_reveal {
-        out("setup_checks need a reveal (without one the setup's run is the answer's)".into());
+}
+
+/// A numeric prediction's check: it parses, has a good name and no bounds (the run's value is
+/// the answer).
+fn check_problems_unbounded(c: &Check, out: &mut dyn FnMut(String)) {
+    if let Err(e) = c.expr() {
+        out(format!("check `{}`: {e}", c.what));
     }
-    for check in &q.setup_checks {
-        check_problems(check, false, &mut |m| out(format!("setup_checks: {m}")));
-        if check.name.is_none() {
-            out(format!(
-                "setup_checks: `{}` has no name: it is there to be quoted",
-                check.what
-            ));
-        }
+    if [c.min, c.max, c.ratio_min, c.ratio_max]
+        .iter()
+        .any(Option::is_some)
+        || c.equals.is_some()
+    {
+        out(format!(
+            "check `{}`: no bounds: the run's value is the answer",
+            c.what
+        ));
     }
-    let cf = &q.counterfactual;
-    match cf.choice {
-        Some(k) if k == 0 || k > q.choices.len() || k == q.answer => {
-            out(format!("counterfactual: choice {k} is not a wrong choice"))
-        }
-        None if !cf.set.is_empty() => out(
-            "counterfactual: `set` describes the run of a wrong choice: name it (`choice`)".into(),
-        ),
-        _ => {}
+    if c.expr() == Ok(Expr::Fails) {
+        out(format!("check `{}`: not `fails`", c.what));
     }
-    match (s.counterfactual(), s.revealed()) {
-        (Err(e), _) => out(format!("counterfactual: {e}")),
-        (Ok(c), Ok(a)) if c == a => {
-            out("counterfactual: the answer's own run (without a reveal it needs `set`)".into())
-        }
-        _ => {}
-    }
-    template_problems(s, out);
 }
 
 fn check_problems(c: &Check, has_reveal: bool, out: &mut dyn FnMut(String)) {
