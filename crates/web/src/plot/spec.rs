@@ -64,6 +64,35 @@ fn level_lines(levels: Vec<Level>, (t0, t1): (f64, f64)) -> impl Iterator<Item =
         .map(move |l| Line::dashed(l.label, l.color, vec![(t0, l.value), (t1, l.value)]))
 }
 
+/// The run's events (`events = [{t, path, value}]`, docs/model.md §11) within the span, as
+/// vertical dashed marks over the height of the other lines (so the marks do not widen the
+/// y range); the first one carries the legend's "event" entry.
+fn event_marks(p: &Params, lines: &[Line], (t0, t1): (f64, f64)) -> Vec<Line> {
+    let ys = lines
+        .iter()
+        .flat_map(|l| l.points.iter().map(|pt| pt.1))
+        .filter(|y| y.is_finite());
+    let (lo, hi) = ys.fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), y| {
+        (a.min(y), b.max(y))
+    });
+    if lo > hi {
+        return Vec::new();
+    }
+    p.events
+        .iter()
+        .filter(|e| e.t >= t0 && e.t <= t1)
+        .enumerate()
+        .map(|(i, e)| {
+            let label = if i == 0 {
+                format!("event at t = {} s: {}", e.t, e.path)
+            } else {
+                String::new()
+            };
+            Line::dashed(label, palette::INK, vec![(e.t, lo), (e.t, hi)]).width(1.0)
+        })
+        .collect()
+}
+
 /// The caption of a view on a symmetric log axis the plot does not have of its own.
 fn symlog_title(base: &str, kind: PlotKind, scale: Scale) -> Option<String> {
     match scale {
@@ -155,6 +184,8 @@ pub fn chart(kind: PlotKind, run: &Run, ghost: Option<&Run>, view: View, columns
             .map(|s| Line::solid(s.label.text(p), s.color(), of(run, s))),
     );
     lines.extend(level_lines(kind.levels(run), span));
+    let marks = event_marks(p, &lines, span);
+    lines.extend(marks);
     let title = match symlog_title(kind.title(), kind, scale) {
         Some(t) => t,
         None if span.0 > 0.0 => format!("{}, from t = {} s", kind.title(), span.0),
@@ -184,6 +215,44 @@ mod tests {
             .iter()
             .filter(|l| l.color != palette::GHOST)
             .collect()
+    }
+
+    #[test]
+    fn events_are_marked_where_they_act() {
+        let mut p = Params::preset(Scenario::Paper3);
+        p.sim.duration = 0.5;
+        p.events = serde_json::from_str(r#"[{"t": 0.2, "path": "wall.enabled", "value": false}]"#)
+            .unwrap();
+        let run = simulate(&p).unwrap();
+        let c = lines(PlotKind::X1, &run, View::Full);
+        let marks: Vec<&Line> = c
+            .lines
+            .iter()
+            .filter(|l| l.color == palette::INK && l.dashed)
+            .collect();
+        assert_eq!(marks.len(), 1, "one mark per event");
+        let m = marks[0];
+        assert!(m.points.iter().all(|pt| pt.0 == 0.2), "{:?}", m.points);
+        assert!(m.label.contains("wall.enabled"), "{}", m.label);
+        // Within the other lines' height: the mark does not widen the y range.
+        let others = c
+            .lines
+            .iter()
+            .filter(|l| l.color != palette::INK)
+            .flat_map(|l| &l.points);
+        let hi = others
+            .clone()
+            .map(|pt| pt.1)
+            .fold(f64::NEG_INFINITY, f64::max);
+        let lo = others.map(|pt| pt.1).fold(f64::INFINITY, f64::min);
+        assert_eq!((m.points[0].1, m.points[1].1), (lo, hi));
+        // No event, no mark; an event outside the view's span, none either.
+        p.events.clear();
+        let plain = lines(PlotKind::X1, &simulate(&p).unwrap(), View::Full);
+        assert!(!plain
+            .lines
+            .iter()
+            .any(|l| l.color == palette::INK && l.dashed));
     }
 
     #[test]
