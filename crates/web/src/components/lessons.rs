@@ -82,6 +82,9 @@ pub fn open(lab: Lab, runner: Runner, live: Live, lesson: usize, step: usize, se
     }));
     TASK.with(|t| t.set(None));
     PREDICTION.with(|t| t.set(None));
+    if seed.is_some() {
+        SEED.with(|s| s.set(seed));
+    }
     for (plot, view) in &s.views {
         if let Some((k, v)) = PlotKind::from_name(plot).and_then(|k| Some((k, k.view_named(view)?)))
         {
@@ -242,6 +245,9 @@ thread_local! {
     static TASK: ArcRwSignal<TaskResult> = ArcRwSignal::new(None);
     /// The graded numeric prediction on screen (reset when a step opens).
     static PREDICTION: ArcRwSignal<Option<lessons::grade::Prediction>> = ArcRwSignal::new(None);
+    /// The seed of the last lesson opened with one (`?seed=N`): the course page opens every
+    /// lesson with it.
+    static SEED: std::cell::Cell<Option<u64>> = const { std::cell::Cell::new(None) };
     /// The student's scores, as stored.
     static SCORES: ArcRwSignal<Scores> = ArcRwSignal::new(load_scores());
 }
@@ -359,7 +365,8 @@ pub fn LessonList() -> impl IntoView {
                         let s = summary();
                         format!("{} of {} right", s.right, s.steps)
                     };
-                    let seed = move || lab.lesson.get().and_then(|a| a.seed);
+                    // The student's seed stays with them from lesson to lesson.
+                    let seed = move || SEED.with(std::cell::Cell::get);
                     view! {
                         <li class="course-lesson" data-lesson=l.name.clone() data-state=state>
                             <button class="lesson-open" data-lesson=l.name.clone() on:click=move |_| open(lab, runner, live, i, 0, seed())>
