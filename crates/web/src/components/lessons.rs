@@ -612,12 +612,33 @@ pub fn LessonCard() -> impl IntoView {
             .filter(|_| !lesson.variants.is_empty())
             .and_then(|seed| {
                 let drawn = lessons::list().get(at.lesson)?.drawn(seed).ok()?;
-                let list = drawn
+                // The parameters drawn for this step; a drawn target shows in the goals.
+                let own = |k: &str| {
+                    lesson
+                        .variants
+                        .get(k)
+                        .is_some_and(|r| r.steps.is_empty() || r.steps.contains(&(at.step + 1)))
+                };
+                let params = drawn
                     .iter()
-                    .map(|(k, v)| format!("{k} = {}", lessons::explain::Format::default().write(*v)))
-                    .collect::<Vec<_>>()
-                    .join(", ");
-                Some(view! { <p class="hint lesson-variant" id="lesson-variant">{format!("Your variant (seed {seed}): {list}.")}</p> })
+                    .filter(|(k, _)| !k.starts_with("check.") && own(k))
+                    .map(|(k, v)| {
+                        format!("{k} = {}", lessons::explain::Format::default().write(*v))
+                    })
+                    .collect::<Vec<_>>();
+                let targets = drawn.keys().any(|k| k.starts_with("check.") && own(k));
+                let text = match (params.is_empty(), targets) {
+                    (true, false) => return None,
+                    (false, false) => format!("Your variant (seed {seed}): {}.", params.join(", ")),
+                    (true, true) => {
+                        format!("Your variant (seed {seed}): targets of your own, in the goals.")
+                    }
+                    (false, true) => format!(
+                        "Your variant (seed {seed}): {}, and targets of your own.",
+                        params.join(", ")
+                    ),
+                };
+                Some(view! { <p class="hint lesson-variant" id="lesson-variant">{text}</p> })
             });
         let stored = {
             let name = lesson.name.clone();
