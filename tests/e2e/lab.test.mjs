@@ -382,6 +382,31 @@ test('the lessons: a list of at least eleven; every step, in presenter mode at 1
         const veiled = await page.locator('.card.veiled').count();
         assert.equal(veiled > 0, info.veils, `${name} ${step}: veiled until the pick: ${info.veils}`);
         assert.ok((await page.textContent('#lesson-text')).length > 20, 'the step has its text');
+        if (info.kind !== 'choice') {
+          // A numeric prediction or a design task (course.test.mjs grades them right and wrong):
+          // its input on the projector's screen, and a wrong answer graded so.
+          const input = info.kind === 'numeric' ? '#lesson-number' : '#lesson-check-task';
+          for (const sel of ['#lesson-question', input]) {
+            const b = await page.locator(sel).first().boundingBox();
+            assert.ok(b && b.y >= 0 && b.y + b.height <= 768.5, `${name} ${step}: ${sel} on screen at 1024x768: ${JSON.stringify(b)}`);
+          }
+          if (info.kind === 'numeric') {
+            await page.fill('#lesson-number', '-1000');
+            await page.click('#lesson-predict');
+            await page.waitForSelector('#lesson-explain', { timeout: T_RUN });
+            const explain = await page.textContent('#lesson-explain');
+            assert.match(explain, /^Not quite\. The run gives /, `${name} ${step}: ${explain}`);
+            assert.doesNotMatch(explain, /[{}]|could not be computed|NaN/, `${name} ${step}: a filled-in explanation: ${explain}`);
+            assert.equal(await page.locator('.card.veiled').count(), 0, 'nothing veiled once typed');
+          } else {
+            await page.click('#lesson-check-task');
+            await page.waitForSelector('#lesson-task-verdict[data-met="false"]', { timeout: T_RUN });
+          }
+          await shot(page, `lesson-${name}-${step}-present-1024x768`);
+          assert.deepEqual(log.pageErrors, [], 'no page error');
+          if (!(await page.locator('#lesson-next').count())) break;
+          continue;
+        }
         // The projector shows the question and its first choice without scrolling.
         for (const sel of ['#lesson-question', '#lesson-card .choice']) {
           const b = await page.locator(sel).first().boundingBox();
