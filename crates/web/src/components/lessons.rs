@@ -605,6 +605,10 @@ pub fn LessonCard() -> impl IntoView {
                     .unwrap_or_else(|e| format!("(The explanation could not be computed: {e}.)"));
                 view! { <p class="explain" id="lesson-explain"><b>{verdict}</b>" "{cited(&explain)}</p> {applied} }.into_any()
             }
+            // Once a task is checked, its goals say what to do.
+            None if kind == lessons::Kind::Task && TASK.with(|t| t.get()).is_some() => {
+                ().into_any()
+            }
             None => view! { <p class="explain hint">{hint}</p> }.into_any(),
         };
         let variant = at
