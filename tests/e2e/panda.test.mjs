@@ -1,13 +1,15 @@
 // URDF arms in the browser (issue 18): the arm picker and its URL field, the worker's run and its
 // CSV against the CLI's byte for byte, a URDF file opened and dropped (a broken one's error in the
-// CLI's words, the page still usable), the 3-D view's orbit, and the layout at three sizes.
+// CLI's words, the page still usable), the 3-D view's orbit, the layout at four sizes, and
+// hands-on with the Panda: grab the tool in the live 3-D view, pull, release (springs in series
+// with the hand), a slider on the running loop, pause, reset and the demonstration pull.
 import { test, before, after } from 'node:test';
 import assert from 'node:assert/strict';
 import { execFileSync } from 'node:child_process';
 import { readFileSync, mkdtempSync, writeFileSync, rmSync } from 'node:fs';
 import os from 'node:os';
 import path from 'node:path';
-import { launch, openPage, download, query, cliRun, firstDifference, shot, T_RUN } from './helpers.mjs';
+import { launch, openPage, download, query, cliRun, firstDifference, shot, OUT_DIR, T_RUN } from './helpers.mjs';
 
 const ROOT = path.resolve(path.dirname(new URL(import.meta.url).pathname), '../..');
 const UR5 = path.join(ROOT, 'crates/core/robots/ur5/ur5_robot.urdf');
@@ -243,6 +245,140 @@ for (const [w, h] of [[1024, 768], [1280, 720], [390, 844], [1600, 1000]]) {
       await page.locator('canvas[data-arm-view]').scrollIntoViewIfNeeded();
       assert.ok(await page.locator('canvas[data-arm-view]').isVisible());
       await shot(page, `panda-${w}x${h}`);
+    } finally {
+      await context.close();
+    }
+  });
+}
+
+/** The hand spring's stiffness, N/m (crates/web/src/handson.rs HAND_STIFFNESS). */
+const HAND = 500;
+/** Springs in series: the share of the pointer's offset the tool follows against Kd. */
+const follows = (kd) => HAND / (HAND + kd);
+
+/** The hands-on loop's published state. */
+const live = (page) => page.evaluate(() => window.__impedanceLab.handsOn);
+
+/** Waits until the loop's time passes `t` (simulated seconds). */
+async function waitLiveTime(page, t) {
+  await page.waitForFunction((x) => window.__impedanceLab.handsOn.t > x, t, { timeout: T_RUN });
+}
+
+/** Opens hands-on mode with the URDF arm `robot` on the page and lets it settle for 1 s. */
+async function openArmHandsOn(page, robot) {
+  await page.click('#mode-hands-on');
+  await page.waitForFunction(
+    (r) => { const h = window.__impedanceLab.handsOn; return h.running === true && h.robot === r && h.tool_px && Number.isFinite(h.tool_px[0]); },
+    robot,
+    { timeout: T_RUN },
+  );
+  await waitLiveTime(page, (await live(page)).t + 1.0);
+}
+
+/**
+ * Grabs the tool in the live 3-D view, moves the pointer `dx` CSS px to the right, holds it for
+ * `hold` simulated seconds and returns { rest, pulled, restTool, tool, fe } with the pointer still down.
+ */
+async function pullTool(page, dx, hold, shotName) {
+  const box = await page.locator('canvas[data-live="arm"]').boundingBox();
+  assert.ok(box && box.width > 100 && box.height > 100, `the live canvas is on screen: ${JSON.stringify(box)}`);
+  const before = await live(page);
+  const rest = before.tool_px;
+  await page.mouse.move(box.x + rest[0], box.y + rest[1]);
+  await page.mouse.down();
+  await page.mouse.move(box.x + rest[0] + dx, box.y + rest[1], { steps: 8 });
+  await page.waitForFunction(() => window.__impedanceLab.handsOn.grabbed === true, null, { timeout: T_RUN });
+  await waitLiveTime(page, (await live(page)).t + hold);
+  const s = await live(page);
+  if (shotName) await shot(page, shotName);
+  return { rest, pulled: s.tool_px, restTool: before.tool, tool: s.tool, fe: s.fe };
+}
+
+test('hands-on with the Panda: run, pull and release; a stiffer Kd yields less, at once', { timeout: 4 * T_RUN }, async () => {
+  const { page, context, log } = await openPage(browser, '?robot.model=panda&scenario=panda-free', { viewport: { width: 1280, height: 800 } });
+  try {
+    await armSettled(page);
+    await openArmHandsOn(page, 'panda');
+    assert.equal(await page.evaluate(() => window.__impedanceLab.shownParam('robot.model')), 'panda');
+    assert.ok(await page.locator('canvas[data-arm-view]').isHidden(), "the run's 3-D view gives way to the live one");
+    assert.equal((await live(page)).tool.length, 3);
+    const p = await pullTool(page, 80, 1.5, 'panda-handson-pull');
+    const moved = p.pulled[0] - p.rest[0];
+    // The hand's 500 N/m in series with Kd = 100 N/m: the tool follows 500 / 600 of the 80 px.
+    const want = 80 * follows(100);
+    assert.ok(Math.abs(moved - want) <= 0.05 * want, `the tool follows ${moved.toFixed(1)} px of 80 px: springs in series say ${want.toFixed(1)} px (5 %)`);
+    assert.ok(Math.abs(p.pulled[1] - p.rest[1]) < 0.1 * moved, `along the pull: ${p.pulled[1] - p.rest[1]} px`);
+    const f = Math.hypot(...p.fe);
+    assert.ok(f > 5, `the hand's force shows in Fe: ${p.fe}`);
+    const t1 = (await live(page)).t;
+    await page.mouse.up();
+    await page.waitForFunction(() => window.__impedanceLab.handsOn.grabbed === false, null, { timeout: T_RUN });
+    await waitLiveTime(page, t1 + 2);
+    const back = (await live(page)).tool_px;
+    assert.ok(Math.hypot(back[0] - p.rest[0], back[1] - p.rest[1]) < 0.1 * moved, `springs back: ${back} against rest ${p.rest}`);
+    await shot(page, 'panda-handson-release');
+    // A slider acts on the running loop: Kd = 1000 N/m, the time carries on.
+    const t2 = (await live(page)).t;
+    await page.locator('input[data-arm-param="impedance.stiffness"]').fill('1000');
+    await waitLiveTime(page, t2 + 1);
+    assert.ok((await live(page)).t > t2, 'no restart');
+    const s = await pullTool(page, 80, 1.5, 'panda-handson-stiff');
+    await page.mouse.up();
+    const b = s.pulled[0] - s.rest[0];
+    const ratio = follows(1000) / follows(100);
+    assert.ok(Math.abs(b / moved - ratio) <= 0.06 * ratio, `Kd = 1000 N/m yields ${b.toFixed(1)} px, 100 N/m ${moved.toFixed(1)} px: ${(b / moved).toFixed(3)}, springs in series say ${ratio.toFixed(3)}`);
+    // Pause stops the time, reset takes it back, the demonstration pull pulls.
+    await page.click('#live-pause');
+    await page.waitForFunction(() => window.__impedanceLab.handsOn.running === false, null, { timeout: T_RUN });
+    const paused = (await live(page)).t;
+    await page.waitForTimeout(300);
+    assert.equal((await live(page)).t, paused, 'paused: the time stands still');
+    await page.click('#live-pause');
+    await page.click('#live-reset');
+    await page.waitForFunction((t) => window.__impedanceLab.handsOn.t < t, paused, { timeout: T_RUN });
+    await waitLiveTime(page, 1.0);
+    const calm = await live(page);
+    await page.click('#live-demo');
+    await page.waitForFunction(() => window.__impedanceLab.handsOn.grabbed === true, null, { timeout: T_RUN });
+    await waitLiveTime(page, calm.t + 1.2);
+    const demo = await live(page);
+    assert.ok(demo.tool_px[0] - calm.tool_px[0] > 3, `the demonstration pulls to the right: ${demo.tool_px[0] - calm.tool_px[0]} px`);
+    assert.deepEqual(log.pageErrors, [], 'no page error');
+    assert.deepEqual(log.consoleErrors, [], 'no console error');
+  } finally {
+    await context.close();
+  }
+});
+
+for (const [w, h] of [[1600, 1000], [1280, 720], [1024, 768], [390, 844]]) {
+  test(`hands-on with the Panda at ${w}x${h}: nothing overflows, the pull is on screen`, { timeout: 2 * T_RUN }, async () => {
+    const { page, context } = await openPage(browser, '?robot.model=panda&scenario=panda-table', { viewport: { width: w, height: h } });
+    try {
+      await armSettled(page);
+      await openArmHandsOn(page, 'panda');
+      await page.locator('canvas[data-live="arm"]').scrollIntoViewIfNeeded();
+      const calm = await live(page);
+      await page.click('#live-demo');
+      await page.waitForFunction(() => window.__impedanceLab.handsOn.grabbed === true, null, { timeout: T_RUN });
+      await waitLiveTime(page, calm.t + 0.8);
+      const over = await page.evaluate(() => document.documentElement.scrollWidth - document.documentElement.clientWidth);
+      assert.ok(over <= 0, `the page is ${over} px wider than the window`);
+      await page.locator('canvas[data-live="arm"]').scrollIntoViewIfNeeded();
+      assert.ok(await drawn(page, 'canvas[data-live="arm"]'), 'the live view is drawn');
+      assert.doesNotMatch(await page.locator('#lede').textContent(), /two-link/, 'the header names the URDF arm');
+      await shot(page, `panda-handson-${w}x${h}`);
+      // The frames' work (simulation and drawing) after the first five: a report, never a failure.
+      await waitLiveTime(page, (await live(page)).t + 1.5);
+      const { workMs, intervalMs } = await live(page);
+      const stats = (xs) => {
+        const s = xs.slice(5).sort((a, b) => a - b);
+        const q = (f) => s[Math.min(s.length - 1, Math.floor(f * s.length))];
+        return { count: s.length, p50: q(0.5), p95: q(0.95), max: s[s.length - 1] };
+      };
+      const report = { size: `${w}x${h}`, work: stats(workMs), interval: stats(intervalMs) };
+      writeFileSync(path.join(OUT_DIR, `panda-handson-frames-${w}x${h}.json`), JSON.stringify(report, null, 1));
+      const f = (x) => `${x.toFixed(1)} ms`;
+      console.log(`# Panda hands-on frames at ${w}x${h} (report only): work p50 ${f(report.work.p50)}, p95 ${f(report.work.p95)}, max ${f(report.work.max)}; interval p50 ${f(report.interval.p50)} over ${report.work.count} frames`);
     } finally {
       await context.close();
     }

@@ -37,6 +37,21 @@ pub const HAND_STIFFNESS: f64 = 500.0;
 /// The hand's damping, N s/m.
 pub const HAND_DAMPING: f64 = 5.0;
 
+/// How many RK4 steps of `dt` a frame of `wall_s` wall-clock seconds takes at `speed` (the one
+/// real-time rule of every live loop, the planar arm's and the URDF arms'): the frame is cut to
+/// [`MAX_FRAME_S`], the fraction of a step is carried in `carry` to the next frame, and at most
+/// [`MAX_STEPS_PER_FRAME`] are taken (the carry then dropped).
+pub fn frame_steps(wall_s: f64, speed: f64, dt: f64, carry: &mut f64) -> u64 {
+    let want = wall_s.clamp(0.0, MAX_FRAME_S) * speed / dt + *carry;
+    let steps = want.floor().max(0.0);
+    *carry = want - steps;
+    if steps as u64 > MAX_STEPS_PER_FRAME {
+        *carry = 0.0;
+        return MAX_STEPS_PER_FRAME;
+    }
+    steps as u64
+}
+
 /// What the desired position does in the hands-on mode.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Hold {
@@ -217,15 +232,7 @@ impl Driver {
     /// How many steps a frame of `wall_s` seconds takes at this speed, with the carried
     /// fraction updated.
     fn steps_for(&mut self, wall_s: f64) -> u64 {
-        let dt = self.params.sim.dt;
-        let want = wall_s.clamp(0.0, MAX_FRAME_S) * self.speed / dt + self.carry;
-        let steps = want.floor().max(0.0);
-        self.carry = want - steps;
-        if steps as u64 > MAX_STEPS_PER_FRAME {
-            self.carry = 0.0;
-            return MAX_STEPS_PER_FRAME;
-        }
-        steps as u64
+        frame_steps(wall_s, self.speed, self.params.sim.dt, &mut self.carry)
     }
 
     /// One animation frame `wall_s` seconds after the last, with the hand (if one pulls).

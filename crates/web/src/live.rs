@@ -1,7 +1,11 @@
-//! The hands-on mode in the browser: the frames that drive the [`Driver`] (asked of the frame
-//! scheduler as [`Cause::HandsOn`]), the pointer's hand, the live canvases (the arm through the
-//! one arm drawing, [`crate::plot::arm`], whose view the pointer and the test contract's
-//! `ee_px` use) and the test contract's `handsOn` field.
+//! The hands-on mode in the browser: the frames that drive the loop (asked of the frame
+//! scheduler as [`Cause::HandsOn`]), the pointer's hand, the live canvases and the test
+//! contract's `handsOn` field, for every arm: the planar arm's [`Driver`] is drawn through the
+//! one arm drawing, [`crate::plot::arm`]; a URDF arm's [`ArmDriver`] through the one 3-D drawing,
+//! [`crate::robot::draw::paint`], on the same canvas (`data-live="arm"`), where a press on the
+//! tool grabs it (the pointer then moves the hand in the plane through the tool that faces the
+//! camera) and a press elsewhere orbits the view. The view each was drawn with is what the
+//! pointer and the contract's `ee_px`/`tool_px` use.
 //!
 //! Each frame: the parameters in force are handed to the running loop when they changed (the
 //! sliders act at once), the loop advances by the frame's time times the speed, the arm is
@@ -21,6 +25,10 @@ use crate::frames::{Cause, Frames};
 use crate::handson::{Driver, Hand, Hold, HAND_DAMPING, HAND_STIFFNESS, WINDOW_S};
 use crate::plot::arm::{self, ArmView};
 use crate::plot::{draw, spec, PlotKind};
+use crate::robot::draw::{self as draw3d, HandMark};
+use crate::robot::handson::{ArmDriver, ArmHand};
+use crate::robot::setup::ArmSetup;
+use crate::robot::view3d::{Projection, P3};
 use crate::state::{Lab, LiveStatus, PageMode};
 use crate::telemetry;
 
@@ -33,22 +41,30 @@ const FIT_MS: f64 = 1000.0;
 /// How long a demonstration pull lasts, simulated s.
 pub const DEMO_PULL_S: f64 = 2.0;
 
-/// The pointer holding the hand spring.
+/// The pointer holding the hand spring: where, m (the planar arm's `z` is 0), and for a URDF arm
+/// the point the plane it moves in goes through (the tool where it was grabbed).
 #[derive(Clone, Copy, Debug)]
 struct Grab {
     pointer: i32,
-    anchor: [f64; 2],
+    anchor: P3,
+    through: P3,
 }
 
 /// A scripted pull: the anchor `dx` to the right of the rest position until `until` (sim s).
 #[derive(Clone, Copy, Debug)]
 struct Demo {
-    anchor: [f64; 2],
+    anchor: P3,
     until: f64,
 }
 
 struct Inner {
     driver: Option<Driver>,
+    /// The URDF arm's loop, while a URDF arm is on the page.
+    arm: Option<ArmDriver>,
+    /// The 3-D view's projection as last drawn, CSS px.
+    arm_view: Option<Projection>,
+    /// A pointer orbiting the 3-D view: its id and last position, CSS px.
+    orbit: Option<(i32, f64, f64)>,
     grab: Option<Grab>,
     demo: Option<Demo>,
     /// The hand spring's stiffness, N/m.
@@ -92,6 +108,9 @@ impl Live {
             canvases,
             inner: StoredValue::new_local(Inner {
                 driver: None,
+                arm: None,
+                arm_view: None,
+                orbit: None,
                 grab: None,
                 demo: None,
                 hand_stiffness: HAND_STIFFNESS,
@@ -117,9 +136,13 @@ impl Live {
     /// Starts the frames (the loop itself starts at `t = 0` the first time).
     pub fn start(self) {
         let params = self.lab.params.get_untracked();
+        let setup = self.lab.arm.setup.get_untracked();
         let running = self.inner.try_update_value(|i| {
             if i.driver.is_none() {
                 i.driver = Some(Driver::new(&params, Hold::Fixed));
+            }
+            if let (None, Some(s)) = (&i.arm, &setup) {
+                i.arm = Some(ArmDriver::new(s, Hold::Fixed));
             }
             let was = i.last.is_some();
             i.last = Some(now_ms());
@@ -133,8 +156,19 @@ impl Live {
     /// Starts again from rest at `t = 0` with the parameters in force.
     pub fn reset(self) {
         let params = self.lab.params.get_untracked();
+        let setup = self.lab.arm.setup.get_untracked();
         self.inner.update_value(|i| {
             i.demo = None;
+            i.grab = None;
+            i.arm = match (i.arm.take(), setup) {
+                (Some(mut a), Some(s)) => {
+                    a.set_setup(&s);
+                    a.reset();
+                    Some(a)
+                }
+                (None, Some(s)) => Some(ArmDriver::new(&s, Hold::Fixed)),
+                (_, None) => None,
+            };
             match i.driver.as_mut() {
                 Some(d) => {
                     d.set_params(&params);
@@ -148,25 +182,51 @@ impl Live {
 
     /// Pauses or resumes.
     pub fn toggle_pause(self) {
-        self.with_driver(|d| d.paused = !d.paused);
+        let arm = self.arm_on();
+        self.inner
+            .update_value(|i| match (arm, i.arm.as_mut(), i.driver.as_mut()) {
+                (true, Some(a), _) => a.paused = !a.paused,
+                (false, _, Some(d)) => d.paused = !d.paused,
+                _ => {}
+            });
         self.refresh(false);
     }
 
-    /// Sets the speed (simulated seconds per second).
+    /// Sets the speed (simulated seconds per second), of every arm's loop.
     pub fn set_speed(self, speed: f64) {
         self.with_driver(|d| d.speed = speed);
+        self.inner.update_value(|i| {
+            if let Some(a) = i.arm.as_mut() {
+                a.speed = speed;
+            }
+        });
     }
 
     /// Holds the desired position still, or follows the paper's trajectory (starting again).
     pub fn set_hold(self, hold: Hold) {
         self.with_driver(|d| d.set_hold(hold));
+        self.inner.update_value(|i| {
+            i.grab = None;
+            i.demo = None;
+            if let Some(a) = i.arm.as_mut() {
+                a.set_hold(hold);
+            }
+        });
         self.refresh(true);
     }
 
     /// The hold in force.
     pub fn hold(self) -> Hold {
-        self.inner
-            .with_value(|i| i.driver.as_ref().map_or(Hold::Fixed, Driver::hold))
+        let arm = self.arm_on();
+        self.inner.with_value(|i| match (arm, &i.arm) {
+            (true, Some(a)) => a.hold(),
+            _ => i.driver.as_ref().map_or(Hold::Fixed, Driver::hold),
+        })
+    }
+
+    /// Whether a URDF arm is on the page.
+    fn arm_on(self) -> bool {
+        self.lab.arm.setup.with_untracked(Option::is_some)
     }
 
     /// Sets the hand spring's stiffness, N/m.
@@ -175,14 +235,25 @@ impl Live {
     }
 
     /// Pulls the end effector for [`DEMO_PULL_S`] simulated seconds with the hand's anchor `dx`
-    /// metres to the right of where it is now.
+    /// metres to the right of where it is now (for a URDF arm: to the right on screen).
     pub fn demo_pull(self, dx: f64) {
+        let arm = self.arm_on();
+        let camera = self.lab.arm.camera.get_untracked();
         self.inner.update_value(|i| {
-            let Some(d) = i.driver.as_ref() else { return };
-            let Some(now) = d.last() else { return };
+            let (anchor, now) = if arm {
+                let Some(a) = i.arm.as_ref() else { return };
+                let Some(tool) = a.tool() else { return };
+                let right = i.arm_view.map_or(camera.axes()[0], |v| v.right());
+                let at = [0, 1, 2].map(|k| tool[k] + dx * right[k]);
+                (at, a.time())
+            } else {
+                let Some(d) = i.driver.as_ref() else { return };
+                let Some(now) = d.last() else { return };
+                ([now.x[0] + dx, now.x[1], 0.0], d.time())
+            };
             i.demo = Some(Demo {
-                anchor: [now.x[0] + dx, now.x[1]],
-                until: d.time() + DEMO_PULL_S,
+                anchor,
+                until: now + DEMO_PULL_S,
             });
         });
     }
@@ -195,18 +266,31 @@ impl Live {
         });
     }
 
-    /// The hand pulling now: the pointer's, else a demonstration's.
-    fn hand(i: &Inner, t: f64) -> Option<Hand> {
-        let anchor = match (i.grab, i.demo) {
-            (Some(g), _) => g.anchor,
-            (None, Some(d)) if t < d.until => d.anchor,
-            _ => return None,
-        };
-        Some(Hand {
+    /// Where the hand pulling now holds its spring: the pointer's, else a demonstration's.
+    fn hand(i: &Inner, t: f64) -> Option<P3> {
+        match (i.grab, i.demo) {
+            (Some(g), _) => Some(g.anchor),
+            (None, Some(d)) if t < d.until => Some(d.anchor),
+            _ => None,
+        }
+    }
+
+    /// The planar arm's hand at `anchor`.
+    fn planar_hand(i: &Inner, anchor: P3) -> Hand {
+        Hand {
+            anchor: [anchor[0], anchor[1]],
+            stiffness: i.hand_stiffness,
+            damping: HAND_DAMPING,
+        }
+    }
+
+    /// A URDF arm's hand at `anchor`.
+    fn arm_hand(i: &Inner, anchor: P3) -> ArmHand {
+        ArmHand {
             anchor,
             stiffness: i.hand_stiffness,
             damping: HAND_DAMPING,
-        })
+        }
     }
 
     /// One frame, at `start` (ms).
@@ -215,6 +299,7 @@ impl Live {
             self.inner.update_value(|i| i.last = None);
             return;
         }
+        let setup = self.lab.arm.setup.get_untracked();
         let Some((hand, t, chart)) = self
             .inner
             .try_update_value(|i| {
@@ -224,7 +309,12 @@ impl Live {
                 }
                 i.last = Some(start);
                 i.frames += 1;
+                if let Some(setup) = &setup {
+                    return Self::arm_step(i, setup, wall);
+                }
+                i.arm = None;
                 let hand = Self::hand(i, i.driver.as_ref()?.time());
+                let planar = hand.map(|a| Self::planar_hand(i, a));
                 let d = i.driver.as_mut()?;
                 // The sliders act at once on the running loop.
                 let changed = self.lab.params.with_untracked(|p| p != d.params());
@@ -232,7 +322,7 @@ impl Live {
                     let p = self.lab.params.get_untracked();
                     d.set_params(&p);
                 }
-                let f = d.frame(wall, hand);
+                let f = d.frame(wall, planar);
                 let t = d.time();
                 if i.demo.is_some_and(|demo| t >= demo.until) {
                     i.demo = None;
@@ -248,7 +338,11 @@ impl Live {
         else {
             return;
         };
-        self.draw_arm(hand);
+        if setup.is_some() {
+            self.draw_arm3d(hand);
+        } else {
+            self.draw_arm(hand);
+        }
         if let Some(k) = chart {
             self.draw_chart(k);
         }
@@ -261,11 +355,44 @@ impl Live {
         self.frames.request(Cause::HandsOn);
     }
 
+    /// A URDF arm's frame: its loop follows the setup in force (the sliders act at once; a new
+    /// arm or scenario starts again) and advances `wall` seconds with the hand.
+    fn arm_step(
+        i: &mut Inner,
+        setup: &ArmSetup,
+        wall: f64,
+    ) -> Option<(Option<P3>, f64, Option<PlotKind>)> {
+        match i.arm.as_mut() {
+            Some(a) => a.set_setup(setup),
+            None => i.arm = Some(ArmDriver::new(setup, Hold::Fixed)),
+        }
+        let hand = Self::hand(i, i.arm.as_ref()?.time());
+        let h = hand.map(|a| Self::arm_hand(i, a));
+        let a = i.arm.as_mut()?;
+        a.frame(wall, h);
+        let t = a.time();
+        if i.demo.is_some_and(|demo| t >= demo.until) {
+            i.demo = None;
+        }
+        Some((hand, t, None))
+    }
+
     /// Updates the controls' status (and the fitted impedance when `fit`).
     fn refresh(self, fit: bool) {
         let now = now_ms();
+        let arm = self.arm_on();
         let Some(Some((status, run))) = self.inner.try_update_value(|i| {
             i.last_status = now;
+            if arm {
+                let a = i.arm.as_ref()?;
+                let status = LiveStatus {
+                    t: a.time(),
+                    running: a.running(),
+                    error: a.error().map(str::to_string),
+                    fit: [None, None],
+                };
+                return Some((status, None));
+            }
             let d = i.driver.as_ref()?;
             let run = fit.then(|| {
                 i.last_fit = now;
@@ -297,20 +424,57 @@ impl Live {
     }
 
     /// Publishes `window.__impedanceLab.handsOn`.
-    fn publish(self, hand: Option<Hand>, t: f64) {
+    fn publish(self, hand: Option<P3>, t: f64) {
+        let robot = self.lab.arm.setup.with_untracked(|s| {
+            s.as_ref()
+                .map_or("planar".to_string(), |s| s.params.robot.model.clone())
+        });
         self.inner.with_value(|i| {
-            let Some(d) = i.driver.as_ref() else { return };
-            let Some(s) = d.last() else { return };
-            let ee = i.view.map_or([f64::NAN; 2], |v| v.to_px(s.x));
+            let (running, paused, error, x, fe, px) = match &i.arm {
+                Some(a) => {
+                    let (Some(x), Some(fe)) = (a.tool(), a.last3("fe")) else {
+                        return;
+                    };
+                    let px = i.arm_view.map_or([f64::NAN; 2], |v| {
+                        let (px, py, _) = v.project(x);
+                        [px, py]
+                    });
+                    (
+                        a.running(),
+                        a.paused,
+                        a.error(),
+                        x.to_vec(),
+                        fe.to_vec(),
+                        px,
+                    )
+                }
+                None => {
+                    let Some(d) = i.driver.as_ref() else { return };
+                    let Some(s) = d.last() else { return };
+                    let px = i.view.map_or([f64::NAN; 2], |v| v.to_px(s.x));
+                    (
+                        d.running(),
+                        d.paused,
+                        d.error(),
+                        s.x.to_vec(),
+                        s.fe.to_vec(),
+                        px,
+                    )
+                }
+            };
+            let tool = [x[0], x[1], x.get(2).copied().unwrap_or(0.0)];
             telemetry::hands_on(&telemetry::HandsOn {
-                running: d.running(),
-                paused: d.paused,
+                running,
+                paused,
                 t,
-                x: s.x,
-                fe: s.fe,
-                ee_px: ee,
+                x: &x,
+                fe: &fe,
+                ee_px: px,
+                tool,
+                tool_px: px,
+                robot: &robot,
                 grabbed: hand.is_some(),
-                error: d.error(),
+                error,
                 frames: i.frames,
                 work_ms: &i.work_ms,
                 interval_ms: &i.interval_ms,
@@ -318,17 +482,32 @@ impl Live {
         });
     }
 
-    /// A press on the arm canvas at `px` (CSS px): grabs the end effector when it is close.
+    /// A press on the arm canvas at `px` (CSS px): grabs the end effector when it is close; on
+    /// a URDF arm's 3-D view a press elsewhere orbits it.
     pub fn press(self, ev: &web_sys::PointerEvent) {
         let px = [f64::from(ev.offset_x()), f64::from(ev.offset_y())];
+        let arm = self.arm_on();
         let grabbed = self.inner.try_update_value(|i| {
-            let (view, d) = (i.view?, i.driver.as_ref()?);
-            let ee = view.to_px(d.last()?.x);
+            let (ee, grab) = if arm {
+                let (view, tool) = (i.arm_view?, i.arm.as_ref()?.tool()?);
+                let (x, y, _) = view.project(tool);
+                let anchor = view.unproject((px[0], px[1]), tool);
+                ([x, y], (anchor, tool))
+            } else {
+                let (view, d) = (i.view?, i.driver.as_ref()?);
+                let m = view.to_m(px);
+                (view.to_px(d.last()?.x), ([m[0], m[1], 0.0], [0.0; 3]))
+            };
             let close = (ee[0] - px[0]).hypot(ee[1] - px[1]) <= GRAB_PX;
+            if !close && arm {
+                i.orbit = Some((ev.pointer_id(), px[0], px[1]));
+                return Some(());
+            }
             close.then(|| {
                 i.grab = Some(Grab {
                     pointer: ev.pointer_id(),
-                    anchor: view.to_m(px),
+                    anchor: grab.0,
+                    through: grab.1,
                 });
                 i.demo = None;
             })
@@ -344,16 +523,40 @@ impl Live {
         }
     }
 
-    /// The pointer moved: the hand follows it.
+    /// The pointer moved: the hand follows it (a URDF arm's in the plane through the grabbed
+    /// tool that faces the camera), or the 3-D view orbits.
     pub fn drag(self, ev: &web_sys::PointerEvent) {
         let px = [f64::from(ev.offset_x()), f64::from(ev.offset_y())];
-        self.inner.update_value(|i| {
-            if let (Some(g), Some(v)) = (i.grab.as_mut(), i.view) {
-                if g.pointer == ev.pointer_id() {
-                    g.anchor = v.to_m(px);
+        let arm = self.arm_on();
+        let orbit = self.inner.try_update_value(|i| {
+            if let Some(g) = i.grab.as_mut().filter(|g| g.pointer == ev.pointer_id()) {
+                match (arm, i.view, i.arm_view) {
+                    (true, _, Some(v)) => g.anchor = v.unproject((px[0], px[1]), g.through),
+                    (false, Some(v), _) => {
+                        let m = v.to_m(px);
+                        g.anchor = [m[0], m[1], 0.0];
+                    }
+                    _ => {}
                 }
+                return None;
             }
+            let o = i.orbit.as_mut().filter(|o| o.0 == ev.pointer_id())?;
+            let d = (px[0] - o.1, px[1] - o.2);
+            (o.1, o.2) = (px[0], px[1]);
+            Some(d)
         });
+        if let Some(Some((dx, dy))) = orbit {
+            self.lab.arm.camera.update(|c| *c = c.orbit(dx, dy));
+        }
+    }
+
+    /// The wheel over the live canvas zooms a URDF arm's 3-D view.
+    pub fn wheel(self, ev: &web_sys::WheelEvent) {
+        if self.arm_on() {
+            ev.prevent_default();
+            let k = libm::exp(-ev.delta_y() * 0.0015);
+            self.lab.arm.camera.update(|c| *c = c.zoomed(k));
+        }
     }
 
     /// The pointer let go (or was cancelled): the arm springs back.
@@ -361,6 +564,9 @@ impl Live {
         self.inner.update_value(|i| {
             if i.grab.is_some_and(|g| g.pointer == ev.pointer_id()) {
                 i.grab = None;
+            }
+            if i.orbit.is_some_and(|o| o.0 == ev.pointer_id()) {
+                i.orbit = None;
             }
         });
     }
@@ -391,18 +597,56 @@ impl Live {
         }
     }
 
+    /// Draws a URDF arm's live 3-D view on the arm canvas (the camera of the run's view) and
+    /// keeps the projection it was drawn with.
+    fn draw_arm3d(self, hand: Option<P3>) {
+        let Some(c) = self.canvases.get(CanvasId::LiveArm) else {
+            return;
+        };
+        fit(&c, None, device_pixel_ratio());
+        let camera = self.lab.arm.camera.get_untracked();
+        let Some(Some((scene, caption, k))) = self.inner.try_update_value(|i| {
+            let a = i.arm.as_mut()?;
+            let state = match (a.error(), a.paused) {
+                (Some(_), _) => "stopped".to_string(),
+                (None, true) => "paused".to_string(),
+                _ => format!("{}×", a.speed),
+            };
+            let caption = format!(
+                "live: t = {:.2} s ({state}); drag the tool to pull it, the background to orbit",
+                a.time()
+            );
+            Some((a.scene()?, caption, i.hand_stiffness))
+        }) else {
+            return;
+        };
+        let p = draw3d::projection(&c, &scene, camera);
+        let tool = scene.tool.0;
+        let mark = hand.map(|anchor| HandMark {
+            tool,
+            anchor,
+            pull: k
+                * (0..3)
+                    .map(|j| (anchor[j] - tool[j]).powi(2))
+                    .sum::<f64>()
+                    .sqrt(),
+        });
+        draw3d::paint(&c, &scene, &p, &caption, mark);
+        self.inner.update_value(|i| i.arm_view = Some(p));
+    }
+
     /// Draws the arm canvas (the driver's scene) and keeps the view it was drawn with.
-    fn draw_arm(self, hand: Option<Hand>) {
+    fn draw_arm(self, hand: Option<P3>) {
         let Some(c) = self.canvases.get(CanvasId::LiveArm) else {
             return;
         };
         let dpr = device_pixel_ratio();
         fit(&c, None, dpr);
         let style = Style::screen(dpr * self.lab.zoom());
-        let Some(scene) = self
-            .inner
-            .with_value(|i| i.driver.as_ref().and_then(|d| d.scene(hand)))
-        else {
+        let Some(scene) = self.inner.with_value(|i| {
+            let hand = hand.map(|a| Self::planar_hand(i, a));
+            i.driver.as_ref().and_then(|d| d.scene(hand))
+        }) else {
             return;
         };
         let mut view = None;

@@ -390,13 +390,21 @@ pub struct HandsOn<'a> {
     pub paused: bool,
     /// The loop's time, s.
     pub t: f64,
-    /// The end effector, m.
-    pub x: [f64; 2],
-    /// The force on it, N.
-    pub fe: [f64; 2],
+    /// The end effector, m (two entries for the planar arm, three for a URDF arm).
+    pub x: &'a [f64],
+    /// The force on it, N (as many entries).
+    pub fe: &'a [f64],
     /// The end effector on the arm canvas, CSS px from its top left corner.
     #[serde(rename = "ee_px")]
     pub ee_px: [f64; 2],
+    /// The tool, m (the planar arm's `z` is 0).
+    pub tool: [f64; 3],
+    /// The tool on the arm canvas (`canvas[data-live="arm"]`, for every arm), CSS px from its
+    /// top left corner: `ee_px`.
+    #[serde(rename = "tool_px")]
+    pub tool_px: [f64; 2],
+    /// The arm: `planar`, or the URDF arm's `robot.model`.
+    pub robot: &'a str,
     /// A hand pulls.
     pub grabbed: bool,
     /// The error that stopped the loop.

@@ -1,6 +1,7 @@
-//! The hands-on mode's pane: the arm canvas to grab and pull (pointer or touch), its toolbar
-//! (pause, reset, speed, the held point or the paper's trajectory, the hand's spring, a
-//! demonstration pull) and the plots scrolling over the last seconds.
+//! The hands-on mode's pane: the arm canvas to grab and pull (pointer or touch; a URDF arm's in
+//! 3-D, orbited by dragging the background and zoomed by the wheel), its toolbar (pause, reset,
+//! speed, the held point or the scenario's trajectory, the hand's spring, a demonstration pull)
+//! and, for the planar arm, the plots scrolling over the last seconds.
 
 use leptos::prelude::*;
 
@@ -40,7 +41,9 @@ fn LiveArm() -> impl IntoView {
     view! {
         <section class="card live-arm-card" data-card="live-arm"
             class:highlight=move || lab.looking("live-arm")>
-            <canvas data-live="arm" node_ref=canvas class="live-arm" aria-label="The arm, live: drag the blue end effector to pull it"
+            <canvas data-live="arm" node_ref=canvas class="live-arm"
+                aria-label=move || if lab.arm.on() { "The arm, live, in 3-D: drag the tool to pull it, the background to orbit" } else { "The arm, live: drag the blue end effector to pull it" }
+                on:wheel=move |ev| live.wheel(&ev)
                 on:pointerdown=move |ev| live.press(&ev)
                 on:pointermove=move |ev| live.drag(&ev)
                 on:pointerup=move |ev| live.release(&ev)
@@ -55,12 +58,12 @@ fn LiveArm() -> impl IntoView {
                 }>
                     {SPEEDS.iter().map(|s| view! { <option value=s.to_string()>{format!("{s}×")}</option> }).collect_view()}
                 </select>
-                <button id="live-demo" title="Pull the end effector 5 cm to the right for 2 s" on:click=move |_| live.demo_pull(0.05)>"Pull 5 cm →"</button>
+                <button id="live-demo" title="Pull the end effector 5 cm to the right (on screen) for 2 s" on:click=move |_| live.demo_pull(0.05)>"Pull 5 cm →"</button>
             </div>
             <div class="player live-tools">
                 <input type="checkbox" id="live-paper" prop:checked=move || { lab.live.track(); live.hold() == Hold::Paper }
                     on:change=move |ev| live.set_hold(if event_target_checked(&ev) { Hold::Paper } else { Hold::Fixed })/>
-                <label for="live-paper">"follow the paper's moving trajectory"</label>
+                <label for="live-paper">{move || if lab.arm.on() { "follow the scenario's moving trajectory" } else { "follow the paper's moving trajectory" }}</label>
                 <label for="live-hand">"hand spring"</label>
                 <input type="range" id="live-hand" min="50" max="2000" step="10" prop:value=move || hand_k.get().to_string()
                     on:input=move |ev| {
@@ -111,6 +114,8 @@ fn LiveCard(kind: PlotKind) -> impl IntoView {
 pub fn HandsOnPane() -> impl IntoView {
     view! {
         <LiveArm/>
-        {PlotKind::LIVE.into_iter().map(|k| view! { <LiveCard kind=k/> }).collect_view()}
+        <div class="planar-only">
+            {PlotKind::LIVE.into_iter().map(|k| view! { <LiveCard kind=k/> }).collect_view()}
+        </div>
     }
 }

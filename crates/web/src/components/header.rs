@@ -23,6 +23,17 @@ pub fn Header() -> impl IntoView {
         })
     };
     let runs = move || lab.mode.get() == PageMode::Runs;
+    // What the page simulates: the paper's two-link arm, or the URDF arm on screen.
+    let lede = move || {
+        let arm = lab.arm.setup.with(|s| {
+            s.as_ref()
+                .map(|s| format!("The URDF arm {}", s.params.robot.model))
+        });
+        format!(
+            "{} under the robust (47) and adaptive robust (57) impedance controllers: move a slider and the plots follow.",
+            arm.as_deref().unwrap_or("A two-link arm")
+        )
+    };
     view! {
         <header class="top">
             <div class="brand">
@@ -42,10 +53,7 @@ pub fn Header() -> impl IntoView {
                             }>"Presenter"</button>
                     </nav>
                 </div>
-                <p class="lede">
-                    "A two-link arm under the robust (47) and adaptive robust (57) impedance controllers: "
-                    "move a slider and the plots follow."
-                </p>
+                <p class="lede" id="lede">{lede}</p>
             </div>
             <div class="status" aria-live="polite" hidden=move || !runs()>
                 <span class=move || badge().0 title="What the plots show: the exact run of the parameters in force (the scenario's step), or a quick preview with a 1 ms step while a slider moves">

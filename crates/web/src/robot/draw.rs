@@ -57,6 +57,9 @@ impl ArmDraw {
             d.dirty.update_value(|x| x.view = true);
             frames.request(Cause::Arm);
         });
+        // A new window size gives the canvases new boxes: redraw them at the new size (the
+        // listener lives as long as the page, as the Sweep panel's).
+        let _resize = window_event_listener(leptos::ev::resize, move |_| d.all());
         d
     }
 
@@ -133,10 +136,41 @@ pub fn scene(shown: &ArmShown, index: usize) -> Option<Scene> {
 pub fn view(c: &web_sys::HtmlCanvasElement, shown: &ArmShown, camera: Camera, index: usize) {
     let dpr = device_pixel_ratio();
     fit(c, None, dpr);
-    let (Some(g), Some(s)) = (context(c), scene(shown, index)) else {
+    let Some(s) = scene(shown, index) else {
         return;
     };
     let p = projection(c, &s, camera);
+    let t = shown.run.row(index.min(shown.run.len().saturating_sub(1)))[0];
+    paint(c, &s, &p, &format!("t = {t:.2} s"), None);
+}
+
+/// The hand on the tool as the 3-D view draws it: the tool, where the spring is held, and the
+/// force the spring pulls with, N.
+#[derive(Clone, Copy, Debug)]
+pub struct HandMark {
+    /// The tool, m.
+    pub tool: P3,
+    /// Where the pointer holds the spring, m.
+    pub anchor: P3,
+    /// The spring's pull, N.
+    pub pull: f64,
+}
+
+/// Paints `s` through `p` on the canvas (fitted to its box beforehand): the floor, the table,
+/// the paths, the bodies far side first, the targets, the tool frame, the force, the hand's
+/// spring (when one pulls), the legend and `caption` at the bottom left. The one drawing of the
+/// 3-D view, for the run on screen and for the live loop.
+pub fn paint(
+    c: &web_sys::HtmlCanvasElement,
+    s: &Scene,
+    p: &Projection,
+    caption: &str,
+    hand: Option<HandMark>,
+) {
+    let dpr = device_pixel_ratio();
+    let Some(g) = context(c) else {
+        return;
+    };
     let _ = g.set_transform(dpr, 0.0, 0.0, dpr, 0.0, 0.0);
     let (w, h) = (f64::from(c.client_width()), f64::from(c.client_height()));
     g.set_fill_style_str("#fbfcfe");
@@ -294,14 +328,40 @@ pub fn view(c: &web_sys::HtmlCanvasElement, shown: &ArmShown, camera: Camera, in
         g.set_font("12px sans-serif");
         let _ = g.fill_text(&format!("Fe {fl:.1} N"), tx + 8.0, ty);
     }
+    // The hand: a zigzag spring from the tool to the pointer, and the pointer's dot.
+    if let Some(hm) = hand {
+        let (ax, ay) = at(hm.tool);
+        let (bx, by) = at(hm.anchor);
+        let (dx, dy) = (bx - ax, by - ay);
+        let l = (dx * dx + dy * dy).sqrt().max(1e-6);
+        let (nx, ny) = (-dy / l * 6.0, dx / l * 6.0);
+        g.set_stroke_style_str(&css(palette::LIMIT, 1.0));
+        g.set_line_width(2.0);
+        g.begin_path();
+        g.move_to(ax, ay);
+        for k in 1..12 {
+            let f = f64::from(k) / 12.0;
+            let side = if k % 2 == 0 { -1.0 } else { 1.0 };
+            g.line_to(ax + dx * f + side * nx, ay + dy * f + side * ny);
+        }
+        g.line_to(bx, by);
+        g.stroke();
+        g.begin_path();
+        let _ = g.arc(bx, by, 8.0, 0.0, core::f64::consts::TAU);
+        g.set_fill_style_str(&css(palette::LIMIT, 1.0));
+        g.fill();
+    }
     // The legend.
     g.set_font("12px sans-serif");
-    let rows = [
-        ("tool path", palette::MEASURED),
-        ("Xd", palette::DESIRED),
-        ("X̃d (15)", palette::MODIFIED),
-        ("force", palette::LIMIT),
+    let mut rows = vec![
+        ("tool path".to_string(), palette::MEASURED),
+        ("Xd".to_string(), palette::DESIRED),
+        ("X̃d (15)".to_string(), palette::MODIFIED),
+        ("force".to_string(), palette::LIMIT),
     ];
+    if let Some(hm) = hand {
+        rows.push((format!("your hand pulls {:.1} N", hm.pull), palette::LIMIT));
+    }
     for (k, (label, color)) in rows.iter().enumerate() {
         let y = 16.0 + 16.0 * k as f64;
         g.set_fill_style_str(&css(*color, 1.0));
@@ -309,6 +369,5 @@ pub fn view(c: &web_sys::HtmlCanvasElement, shown: &ArmShown, camera: Camera, in
         g.set_fill_style_str(&css(palette::INK, 1.0));
         let _ = g.fill_text(label, 24.0, y + 1.0);
     }
-    let t = shown.run.row(index.min(shown.run.len().saturating_sub(1)))[0];
-    let _ = g.fill_text(&format!("t = {t:.2} s"), 8.0, h - 8.0);
+    let _ = g.fill_text(caption, 8.0, h - 8.0);
 }

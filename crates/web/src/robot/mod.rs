@@ -7,10 +7,12 @@
 //! | `url.rs` | the arm's URL fields, for the one URL writer ([`crate::address`]) (pure) |
 //! | `plots.rs` | the run's charts for [`impedance_plot`] (pure) |
 //! | `view3d.rs` | the 3-D view: camera, scene at a sample, projection, far side first (pure) |
+//! | `handson.rs` | the hands-on loop of a URDF arm: the stepper in real time with the hand's spring (pure) |
 //! | `runner.rs` | every run in the worker (`arm` requests), answers into [`crate::state::ArmLab`] |
 //! | `draw.rs` | the 3-D view and the plots on their canvases, in one frame ([`crate::frames`]) |
 
 pub mod draw;
+pub mod handson;
 pub mod plots;
 pub mod runner;
 pub mod setup;

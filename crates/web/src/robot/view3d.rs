@@ -136,6 +136,20 @@ impl Projection {
     pub fn toward_camera(&self) -> P3 {
         self.axes[2]
     }
+
+    /// The view's right, in the world.
+    pub fn right(&self) -> P3 {
+        self.axes[0]
+    }
+
+    /// The point that projects to `px` (CSS px) in the plane through `through` that faces the
+    /// camera: where a hand that grabbed `through` holds the spring when the pointer is at `px`.
+    pub fn unproject(&self, px: (f64, f64), through: P3) -> P3 {
+        let (x0, y0, _) = self.project(through);
+        let s = self.scale.max(1e-9);
+        let a = add(through, self.axes[0], (px.0 - x0) / s);
+        add(a, self.axes[1], -(px.1 - y0) / s)
+    }
 }
 
 /// A body: a capsule between two joint origins.
@@ -317,6 +331,30 @@ mod tests {
             top.project([0.0, 0.0, 1.0]).2 > 0.99,
             "from above, z is near"
         );
+    }
+
+    #[test]
+    fn a_pixel_unprojects_into_the_plane_facing_the_camera() {
+        let c = Camera::default().orbit(37.0, -21.0).zoomed(1.7);
+        let p = Projection::new(c, [0.1, -0.2, 0.4], 0.8, 640.0, 480.0);
+        let grab = [0.3, 0.1, 0.5];
+        let (x, y, d) = p.project(grab);
+        let q = p.unproject((x + 40.0, y - 25.0), grab);
+        let (qx, qy, qd) = p.project(q);
+        assert!(
+            close(qx, x + 40.0) && close(qy, y - 25.0),
+            "it projects back"
+        );
+        assert!(
+            close(qd, d),
+            "in the plane through the grab point facing the camera"
+        );
+        let moved = add(q, grab, -1.0);
+        assert!(close(
+            dot(moved, moved).sqrt(),
+            47.169_905_660_283_02 / p.scale
+        ));
+        assert!(close(dot(p.right(), p.toward_camera()), 0.0));
     }
 
     #[test]
