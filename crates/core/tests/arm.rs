@@ -1,14 +1,15 @@
 //! A URDF arm's closed loop (docs/model.md §18), on every target: `qp_ddot` is the derivative of
 //! `qp_dot` along a run; the paper's arm as a URDF reproduces the planar core's paper-1 to paper-4;
 //! a push with a perfect model gives back Kd; the unactuated arm conserves its energy to RK4's
-//! order; the table scenario's force settles at its reference.
+//! order; the table scenario's force settles at its reference; a hand's spring pulls the tool
+//! toward it.
 
 #[cfg(all(target_arch = "wasm32", feature = "browser-tests"))]
 wasm_bindgen_test::wasm_bindgen_test_configure!(run_in_browser);
 
 use impedance_core::arm::{
-    run_to_end, simulate_arm, ArmExternal, ArmLoop, ArmParams, ArmStepper, Task, TorqueLimit,
-    UrdfSource,
+    run_to_end, simulate_arm, ArmExternal, ArmLoop, ArmParams, ArmRun, ArmStepper, Task,
+    TorqueLimit, UrdfSource,
 };
 use impedance_core::kinematics::Links;
 use impedance_core::multibody::{Data, Model, ModelOptions, SHIPPED};
@@ -201,6 +202,48 @@ fn a_push_with_a_perfect_model_gives_back_kd() {
             "axis {a}: {fit:?}"
         );
     }
+}
+
+/// A hand's spring on the tool pulls it toward the hand (docs/model.md §14: `Fe` gains
+/// `k (p - anchor)`), in series with Kd, and the arm springs back when it lets go.
+#[wasm_bindgen_test(unsupported = test)]
+fn a_spring_pull_moves_the_tool_toward_the_hand_in_series_with_kd() {
+    let mut p = ArmParams::preset("panda-free").unwrap();
+    p.plant.payload_mass = 0.0;
+    p.trajectory.amplitude = [0.0; 3];
+    let mut st = ArmStepper::new(&p, None).unwrap();
+    let mut rows = Vec::new();
+    st.sample_now(ArmExternal::None, &mut rows).unwrap();
+    let run = ArmRun::new(st.closed_loop(), rows.clone());
+    let (x2, fe2) = (run.col("x2").unwrap(), run.col("fe2").unwrap());
+    let rest = rows[x2];
+    let hand = ArmExternal::Spring {
+        anchor: [rows[x2 - 1], rest + 0.05, rows[x2 + 1]],
+        stiffness: 500.0,
+        damping: 5.0,
+    };
+    let last = |st: &mut ArmStepper| {
+        let mut r = Vec::new();
+        st.sample_now(hand, &mut r).unwrap();
+        (r[x2], r[fe2])
+    };
+    st.advance(1500, hand, &mut rows).unwrap();
+    let (y, fe) = last(&mut st);
+    // 500 N/m in series with Kd = 100 N/m: the tool follows 500 / 600 of the 5 cm.
+    let want = 0.05 * 500.0 / 600.0;
+    assert!(
+        (y - rest - want).abs() < 0.02 * want,
+        "pulled {} against {want}",
+        y - rest
+    );
+    assert!(
+        (fe + 500.0 * (0.05 - (y - rest))).abs() < 0.1,
+        "Fe2 = {fe}: the tool pulls back"
+    );
+    // Md = 1 kg, Bd = 60 N s/m, Kd = 100 N/m: overdamped, the slow pole at 1.72 1/s.
+    st.advance(3000, ArmExternal::None, &mut rows).unwrap();
+    let (back, _) = last(&mut st);
+    assert!((back - rest).abs() < 1e-3, "springs back: {}", back - rest);
 }
 
 /// Kinetic plus potential energy of the plant at state `s`.

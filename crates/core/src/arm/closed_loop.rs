@@ -27,7 +27,9 @@ pub enum ArmExternal {
     None,
     /// A constant force, N (world frame).
     Force([f64; 3]),
-    /// A spring-damper to an anchor: `k (anchor - p) - b pdot`, N.
+    /// A spring-damper from a hand at an anchor to the tool: the hand pulls the tool with
+    /// `k (anchor - p) - b pdot`, so `Fe` (the force the tool exerts, as the wall's) gains
+    /// `k (p - anchor) + b pdot`, as the planar arm's hand (docs/model.md §14).
     Spring {
         /// Where the spring is held, m.
         anchor: [f64; 3],
@@ -47,7 +49,7 @@ impl ArmExternal {
                 anchor,
                 stiffness,
                 damping,
-            } => (Vector3::new(anchor[0], anchor[1], anchor[2]) - p) * stiffness - pdot * damping,
+            } => (p - Vector3::new(anchor[0], anchor[1], anchor[2])) * stiffness + pdot * damping,
         }
     }
 }

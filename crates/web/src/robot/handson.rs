@@ -299,13 +299,14 @@ mod tests {
         assert!(dist(pulled, rest) < 1.02 * got.abs(), "along the pull");
         let fe = d.last3("fe").unwrap();
         assert!(
-            (fe[1] - HAND_STIFFNESS * (anchor[1] - pulled[1])).abs() < 0.5,
-            "the hand's force is Fe: {fe:?}"
+            (fe[1] + HAND_STIFFNESS * (anchor[1] - pulled[1])).abs() < 0.5,
+            "Fe is the tool's pull back on the hand: {fe:?}"
         );
-        run(&mut d, 2.0, None);
+        // Md = 1 kg, Bd = 60 N s/m, Kd = 100 N/m: overdamped, the slow pole at 1.72 1/s.
+        run(&mut d, 3.0, None);
         let back = dist(d.tool().unwrap(), rest);
-        assert!(back < 0.002, "springs back: {back}");
-        assert!((d.time() - 4.5).abs() < 2e-3, "real time: {}", d.time());
+        assert!(back < 0.001, "springs back: {back}");
+        assert!((d.time() - 5.5).abs() < 2e-3, "real time: {}", d.time());
         let w = d.window().unwrap();
         assert!(w.len() > 2000 && w.len() <= 2 * d.keep, "{}", w.len());
     }
