@@ -238,7 +238,7 @@ pub fn paint(
     g.set_line_cap("round");
     g.set_line_join("round");
     let depth_span = s.radius.max(1e-3);
-    for b in s.far_first(&p) {
+    for b in s.far_first(p) {
         let (ax, ay, ad) = p.project(b.a);
         let (bx, by, bd) = p.project(b.b);
         let near = (((ad + bd) / 2.0) / depth_span).clamp(-1.0, 1.0);
