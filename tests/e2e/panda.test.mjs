@@ -325,14 +325,15 @@ test('hands-on with the Panda: run, pull and release; a stiffer Kd yields less, 
     await page.waitForFunction(() => window.__impedanceLab.shownParam('impedance.stiffness') === '[1000.0,1000.0,1000.0]', null, { timeout: T_RUN });
     assert.ok((await live(page)).t >= t2, 'the loop carries on: no restart');
     await waitLiveTime(page, (await live(page)).t + 1);
-    const s = await pullTool(page, 80, 1.5, 'panda-handson-stiff');
+    // The same hand, 40 px: 80 px pull with some 60 N against Kd = 1000 N/m, and the arm then
+    // yields more than springs in series and creeps (measured: 31 px after 1.5 s where the
+    // series says 26.7, 41 px after 3 s; the joints' effort limits, probably, not checked).
+    const s = await pullTool(page, 40, 1.5, 'panda-handson-stiff');
     await page.mouse.up();
     const b = s.pulled[0] - s.rest[0];
-    // Smaller, and never less than springs in series allow (500 / 1500 of the 80 px). The arm
-    // is softer than that at this Kd (measured: 31 px after 1.5 s, where springs in series say
-    // 26.7 px, and 41 px after 3 s: it creeps under a held pull; not understood yet).
-    assert.ok(b < 0.6 * moved, `Kd = 1000 N/m yields ${b.toFixed(1)} px, 100 N/m ${moved.toFixed(1)} px: ${(b / moved).toFixed(3)}`);
-    assert.ok(b > 0.95 * 80 * follows(1000), `not stiffer than Kd in series with the hand: ${b.toFixed(1)} px`);
+    const ratio = follows(1000) / follows(100);
+    const soft40 = (moved / 80) * 40;
+    assert.ok(Math.abs(b / soft40 - ratio) <= 0.06 * ratio, `Kd = 1000 N/m yields ${b.toFixed(1)} px of 40, 100 N/m ${soft40.toFixed(1)} px: ${(b / soft40).toFixed(3)}, springs in series say ${ratio.toFixed(3)}`);
     // Pause stops the time, reset takes it back, the demonstration pull pulls.
     await page.click('#live-pause');
     await page.waitForFunction(() => window.__impedanceLab.handsOn.running === false, null, { timeout: T_RUN });
