@@ -512,36 +512,12 @@ impl ArmParams {
     /// docs/model.md §13 as for the planar arm: the control period is a whole number of steps
     /// (within a relative 1e-9); noise and delay need a sampled loop.
     fn validate_sampling(&self) -> Result<(), ParamError> {
-        match self.controller.rate_hz {
-            Some(rate_hz) => {
-                let dt = self.sim.dt;
-                let steps = 1.0 / (rate_hz * dt);
-                let whole = libm::round(steps);
-                if whole < 1.0 || libm::fabs(steps - whole) > 1e-9 * steps {
-                    return Err(ParamError::RateNotWholeSteps { rate_hz, dt, steps });
-                }
-                Ok(())
-            }
-            None => {
-                let s = &self.sensor;
-                let needs = [
-                    ("sensor.position_noise", s.position_noise),
-                    ("sensor.velocity_noise", s.velocity_noise),
-                    ("sensor.force_noise", s.force_noise),
-                    (
-                        "controller.delay_ticks",
-                        f64::from(self.controller.delay_ticks),
-                    ),
-                ];
-                match needs.into_iter().find(|&(_, v)| v != 0.0) {
-                    Some((field, value)) => Err(ParamError::NeedsSampledLoop {
-                        field: field.to_string(),
-                        value,
-                    }),
-                    None => Ok(()),
-                }
-            }
-        }
+        crate::params::validate_sampling(
+            self.controller.rate_hz,
+            self.sim.dt,
+            &self.sensor,
+            self.controller.delay_ticks,
+        )
     }
 }
 

@@ -40,4 +40,5 @@ pub use builder::ParamsBuilder;
 pub use events::{Applied, InForce, Scheduled, FIXED_DURING_A_RUN, MAX_EVENTS};
 pub use specs::{spec, ChoiceSpec, ParamSpec, SpecValue, CHOICES, SPECS};
 pub use types::*;
+pub(crate) use validate::validate_sampling;
 pub use validate::{MAX_SAMPLES, MAX_STEPS};

@@ -5,7 +5,7 @@ use serde_json::Value;
 
 use super::specs::SPECS;
 use super::tree::{keys, slot_mut};
-use super::types::Params;
+use super::types::{Params, SensorParams};
 use crate::error::ParamError;
 
 /// The most RK4 steps one run may take (memory and time stay bounded whatever the input).
@@ -88,36 +88,12 @@ impl Params {
     /// docs/model.md §13: the control period is a whole number of steps; noise and delay need
     /// a sampled loop.
     fn validate_sampling(&self) -> Result<(), ParamError> {
-        match self.controller.rate_hz {
-            Some(rate_hz) => {
-                let dt = self.sim.dt;
-                let steps = 1.0 / (rate_hz * dt);
-                let whole = libm::round(steps);
-                if whole < 1.0 || libm::fabs(steps - whole) > WHOLE_STEPS_TOLERANCE * steps {
-                    return Err(ParamError::RateNotWholeSteps { rate_hz, dt, steps });
-                }
-                Ok(())
-            }
-            None => {
-                let s = &self.sensor;
-                let needs = [
-                    ("sensor.position_noise", s.position_noise),
-                    ("sensor.velocity_noise", s.velocity_noise),
-                    ("sensor.force_noise", s.force_noise),
-                    (
-                        "controller.delay_ticks",
-                        f64::from(self.controller.delay_ticks),
-                    ),
-                ];
-                match needs.into_iter().find(|&(_, v)| v != 0.0) {
-                    Some((field, value)) => Err(ParamError::NeedsSampledLoop {
-                        field: field.to_string(),
-                        value,
-                    }),
-                    None => Ok(()),
-                }
-            }
-        }
+        validate_sampling(
+            self.controller.rate_hz,
+            self.sim.dt,
+            &self.sensor,
+            self.controller.delay_ticks,
+        )
     }
 }
 
@@ -162,4 +138,40 @@ pub(crate) fn from_tree(mut tree: Value) -> Result<Params, ParamError> {
     })?;
     params.validate()?;
     Ok(params)
+}
+
+/// docs/model.md §13, for the planar and the URDF arm alike: the control period `1 / rate_hz`
+/// is a whole number of steps of `dt` (s), within a relative [`WHOLE_STEPS_TOLERANCE`]; sensor
+/// noise and a delay need a sampled loop (a `rate_hz`).
+pub(crate) fn validate_sampling(
+    rate_hz: Option<f64>,
+    dt: f64,
+    sensor: &SensorParams,
+    delay_ticks: u32,
+) -> Result<(), ParamError> {
+    match rate_hz {
+        Some(rate_hz) => {
+            let steps = 1.0 / (rate_hz * dt);
+            let whole = libm::round(steps);
+            if whole < 1.0 || libm::fabs(steps - whole) > WHOLE_STEPS_TOLERANCE * steps {
+                return Err(ParamError::RateNotWholeSteps { rate_hz, dt, steps });
+            }
+            Ok(())
+        }
+        None => {
+            let needs = [
+                ("sensor.position_noise", sensor.position_noise),
+                ("sensor.velocity_noise", sensor.velocity_noise),
+                ("sensor.force_noise", sensor.force_noise),
+                ("controller.delay_ticks", f64::from(delay_ticks)),
+            ];
+            match needs.into_iter().find(|&(_, v)| v != 0.0) {
+                Some((field, value)) => Err(ParamError::NeedsSampledLoop {
+                    field: field.to_string(),
+                    value,
+                }),
+                None => Ok(()),
+            }
+        }
+    }
 }
