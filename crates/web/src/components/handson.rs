@@ -109,13 +109,18 @@ fn LiveCard(kind: PlotKind) -> impl IntoView {
     }
 }
 
-/// The hands-on pane.
+/// The hands-on pane's arm, for every arm (the planar arm in 2-D, a URDF arm in 3-D).
 #[component]
-pub fn HandsOnPane() -> impl IntoView {
-    view! {
-        <LiveArm/>
-        <div class="planar-only">
-            {PlotKind::LIVE.into_iter().map(|k| view! { <LiveCard kind=k/> }).collect_view()}
-        </div>
-    }
+pub fn HandsOnArm() -> impl IntoView {
+    view! { <LiveArm/> }
+}
+
+/// The hands-on pane's scrolling plots (the planar arm's). They come after the 5-second runs'
+/// cards of the same names in the page, so `[data-card=NAME]` finds the runs' card first.
+#[component]
+pub fn HandsOnPlots() -> impl IntoView {
+    PlotKind::LIVE
+        .into_iter()
+        .map(|k| view! { <LiveCard kind=k/> })
+        .collect_view()
 }

@@ -60,12 +60,15 @@ pub fn App() -> impl IntoView {
                 <main class="plots">
                     <div class="urdf-only runs-only" hidden=hands_on>{move || lab.arm.on().then(|| view! { <robot::ArmPane/> })}</div>
                     <div class="live-only" hidden=move || !hands_on()>
-                        <handson::HandsOnPane/>
+                        <handson::HandsOnArm/>
                     </div>
                     <div class="planar-only">
                     <div class="runs-only" hidden=hands_on>
                         <sweep::SweepResults/>
                         {runs_cards(&PlotKind::ALL[..PlotKind::ALL.len() - 2])}
+                    </div>
+                    <div class="live-only" hidden=move || !hands_on()>
+                        <handson::HandsOnPlots/>
                     </div>
                     <anatomy::AssumptionsPanel/>
                     <anatomy::ImpedancePanel/>
