@@ -11,7 +11,7 @@ wasm_bindgen_test::wasm_bindgen_test_configure!(run_in_browser);
 mod common;
 
 use common::{made_run, Made, Rng};
-use impedance_core::apparent::{apparent_impedance, Apparent, FIT_FROM_S};
+use impedance_core::apparent::{apparent_impedance, fit, Apparent, FIT_FROM_S};
 use impedance_core::trajectory::desired;
 use impedance_core::{Params, Run, Scenario};
 use nalgebra::{DMatrix, DVector};
@@ -181,4 +181,62 @@ fn a_noisy_force_is_fitted_by_least_squares() {
     let r2 = 1.0 - res.norm_squared() / ss_tot;
     assert!((a.r2 - r2).abs() < 1e-10, "r2 {} against {r2}", a.r2);
     assert!(r2 > 0.5 && r2 < 0.999, "the noise shows in r2: {r2}");
+}
+
+/// Rows `(phi, y)` of the orthogonal design `+-s e_k` whose least-squares answer is `theta`
+/// exactly, with the residual `r[i]` added to row i's force.
+fn orthogonal_rows(s: f64, theta: [f64; 3], r: [f64; 6]) -> Vec<([f64; 3], f64)> {
+    (0..6)
+        .map(|i| {
+            let mut phi = [0.0; 3];
+            phi[i / 2] = if i % 2 == 0 { s } else { -s };
+            (phi, phi[i / 2] * theta[i / 2] + r[i])
+        })
+        .collect()
+}
+
+/// The reciprocal condition number does not depend on the regressors' units: the same exact
+/// impedance with regressors in micro-units, units or mega-units is determined and given back.
+#[wasm_bindgen_test(unsupported = test)]
+fn the_fit_does_not_depend_on_the_regressors_units() {
+    let theta = [1.5, 40.0, 250.0];
+    for s in [1e-6, 1.0, 1e6] {
+        let a = fit(&orthogonal_rows(s, theta, [0.0; 6]));
+        assert_fit(a, theta, 1e-12, &format!("regressors of {s}"));
+    }
+}
+
+/// With residuals orthogonal to the regressors the fit keeps theta, and r2 is the textbook
+/// 1 - SS_res / SS_tot of those residuals.
+#[wasm_bindgen_test(unsupported = test)]
+fn r2_is_one_minus_the_residuals_share() {
+    let r = [0.1, 0.1, -0.1, -0.1, 0.2, 0.2];
+    let rows = orthogonal_rows(1.0, [2.0, 3.0, 5.0], r);
+    let a = fit(&rows).expect("a fit");
+    assert_fit(Some(a), [2.0, 3.0, 5.0], 1e-12, "orthogonal residuals");
+    let ys: Vec<f64> = rows.iter().map(|(_, y)| *y).collect();
+    let mean = ys.iter().sum::<f64>() / 6.0;
+    let ss_tot: f64 = ys.iter().map(|y| (y - mean) * (y - mean)).sum();
+    let ss_res: f64 = r.iter().map(|e| e * e).sum();
+    assert!((a.r2 - (1.0 - ss_res / ss_tot)).abs() < 1e-12, "{a:?}");
+}
+
+/// A force with nothing to explain has r2 = 0, never NaN or infinite: a zero force, a negative
+/// constant force, and a force whose variance is below `f64::EPSILON` times its mean square
+/// (1000 N varying by 1e-7 N).
+#[wasm_bindgen_test(unsupported = test)]
+fn a_force_without_variance_has_r2_zero_whatever_its_sign() {
+    let zero = orthogonal_rows(1.0, [0.0; 3], [0.0; 6]);
+    let negative = orthogonal_rows(1.0, [0.0; 3], [-3.0; 6]);
+    let flat: Vec<([f64; 3], f64)> = (0..40)
+        .map(|i| {
+            let t = i as f64 / 40.0;
+            let wiggle = if i % 2 == 0 { 1e-7 } else { -1e-7 };
+            ([1.0 + t, t * t, 1.0 - t * t * t], 1000.0 + wiggle)
+        })
+        .collect();
+    for (what, rows) in [("zero", zero), ("-3 N", negative), ("1000 N +- 1e-7", flat)] {
+        let a = fit(&rows).unwrap_or_else(|| panic!("{what}: no fit"));
+        assert_eq!(a.r2, 0.0, "{what}: {a:?}");
+    }
 }
