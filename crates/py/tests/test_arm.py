@@ -147,17 +147,24 @@ def test_arm_errors_are_value_errors_naming_the_field():
 
 def test_an_arm_stepper_spring_pulls_the_tool_towards_its_anchor():
     # docs/model.md §14: the hand's spring adds k (X - A) to Fe, the force the tool exerts, so
-    # the tool yields towards the anchor A, in series with Kd. Against the unpulled loop, 5 cm
-    # ahead in x with k = 500 N/m and Kd = 100 N/m, the modified target y moves
-    # 500 / 600 * 5 cm = 4.2 cm towards the anchor (not away from it, as a reversed sign gives).
+    # the tool yields towards the anchor A in series with Kd: against the unpulled loop it moves
+    # k / (k + Kd) of the way to A (500 / 600 with the hand's 500 N/m and panda-free's 100 N/m),
+    # not away from it, as a reversed sign gives. Checked along x, the pull's direction.
     p = {"scenario": "panda-free", "sim": {"duration": 2.0}}
     pulled, free = il.Stepper(p), il.Stepper(p)
     pulled.advance(100)
     free.advance(100)
-    anchor = pulled.state["y"] + np.array([0.05, 0.0, 0.0])
+
+    def tool(s):
+        c = s.samples().columns
+        return np.array([c["x1"][-1], c["x2"][-1], c["x3"][-1]])
+
+    anchor = tool(pulled) + np.array([0.05, 0.0, 0.0])
     spring = {"anchor": tuple(anchor), "stiffness": 500.0, "damping": 0.0}
     for _ in range(10):  # 0.5 s, the anchor held still
         pulled.advance(50, external_force=spring)
         free.advance(50)
-    dx = pulled.state["y"][0] - free.state["y"][0]
-    assert 0.03 < dx < 0.05, dx
+    moved = tool(pulled)[0] - tool(free)[0]
+    series = 500.0 / 600.0 * (anchor[0] - tool(free)[0])
+    assert series > 0.03, series
+    assert abs(moved / series - 1.0) < 0.03, (moved, series)
