@@ -3,7 +3,7 @@
 # beside index.html (both generated, git-ignored).
 # Installs what it needs when missing (scripts/lib-setup.sh): the wasm32 target, wasm-bindgen-cli
 # at the version pinned in Cargo.lock, wasm-pack 0.15.1, the npm packages of package-lock.json.
-# wasm-opt is off (crates/web/Cargo.toml): Debian's binaryen breaks the module.
+# wasm-opt is off (--no-opt): Debian's binaryen breaks the module.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 if [ -f "$HOME/.cargo/env" ]; then
@@ -17,6 +17,10 @@ setup_wasm_bindgen
 setup_wasm_pack
 setup_node
 
-wasm-pack --log-level warn build crates/web --release --target web --out-dir ../../pkg --no-typescript --no-pack
+# The module is linked in crates/web-module (the page crate is its dependency) with the `web`
+# profile of Cargo.toml: the page's code built for size, the simulation at opt-level 3
+# (docs/performance.md, "Site size"). Its files keep the page crate's name.
+wasm-pack --log-level warn build crates/web-module --profile web --no-opt --target web \
+    --out-dir ../../pkg --out-name impedance_web --no-typescript --no-pack
 ls -l pkg/impedance_web_bg.wasm
 node scripts/render-model.mjs docs/model.md model.html
