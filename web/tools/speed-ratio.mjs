@@ -1,14 +1,16 @@
 // Native vs wasm speed of one full paper-3 run (5 s at dt = 1e-4), measured in one go on this
 // machine, in Node and in headless Chromium:
 //   bash scripts/build-web.sh && cargo build --release -p impedance-core --example smoke
-//   node web/tools/speed-ratio.mjs [--rounds N] [--no-chromium] [--pkg DIR]...
+//   node web/tools/speed-ratio.mjs [--rounds N] [--no-chromium] [--no-native] [--pkg DIR]...
 // Each round runs, one after the other: the native example (a fresh process timing one run), then
 // every module's exported `simulate_flat` (the worker's own call: parameters in, every sample out
 // as a Float64Array) in Node, then the same in a module Web Worker of headless Chromium, as the page
 // runs it. Prints each side's median and the ratios to native, with the load average.
 //
 // --pkg DIR (repeatable; default pkg/) compares other builds of the page's module in the same run
-// (a directory holding impedance_web.js and impedance_web_bg.wasm). The first rounds warm the JIT
+// (a directory holding impedance_web.js and impedance_web_bg.wasm); with more than one, each is also
+// given as the median of its per-round ratios to the first (a pair shares the machine's load of its
+// round). --no-native skips the native example (no release build of it). The first rounds warm the JIT
 // up (WARMUP, default 3): the page's worker runs many runs, so the figures are of tiered-up code.
 import { readFileSync } from 'node:fs';
 import { execFileSync } from 'node:child_process';
@@ -22,10 +24,12 @@ const args = process.argv.slice(2);
 const pkgs = [];
 let rounds = Number(process.env.ROUNDS || 15);
 let chromium = true;
+let withNative = true;
 for (let i = 0; i < args.length; i++) {
   if (args[i] === '--pkg') pkgs.push(path.resolve(args[++i]));
   else if (args[i] === '--rounds') rounds = Number(args[++i]);
   else if (args[i] === '--no-chromium') chromium = false;
+  else if (args[i] === '--no-native') withNative = false;
   else throw new Error(`unknown argument ${args[i]}`);
 }
 if (pkgs.length === 0) pkgs.push(path.join(root, 'pkg'));
@@ -122,8 +126,10 @@ try {
   const chrome = pkgs.map(() => []);
   for (let r = 0; r < warmup + rounds; r++) {
     const keep = r >= warmup;
-    const n = nativeMs();
-    if (keep) nat.push(n);
+    if (withNative) {
+      const n = nativeMs();
+      if (keep) nat.push(n);
+    }
     for (let i = 0; i < pkgs.length; i++) {
       const w = nodeRuns[i]();
       if (keep) node[i].push(w);
@@ -134,18 +140,24 @@ try {
     }
   }
   const median = (a) => [...a].sort((x, y) => x - y)[Math.floor(a.length / 2)];
-  const n = median(nat);
+  const n = withNative ? median(nat) : NaN;
   const f = (x) => x.toFixed(1);
   // The fastest run of each side: the least disturbed by the machine's other work.
   const best = (a) => `${f(Math.min(...a))} fastest`;
   const version = chromium ? browser.version() : '';
-  console.log(`paper-3 full run (5 s, dt 1e-4), medians of ${rounds} alternating rounds (after ${warmup} warm-up): native ${f(n)} ms (${best(nat)})`);
+  const nativeText = withNative ? `native ${f(n)} ms (${best(nat)})` : 'native not run';
+  console.log(`paper-3 full run (5 s, dt 1e-4), medians of ${rounds} alternating rounds (after ${warmup} warm-up): ${nativeText}`);
+  // The median of the per-round ratios of a module's time to the first module's.
+  const paired = (runs, i) => median(runs[i].map((x, r) => x / runs[0][r])).toFixed(3);
   for (let i = 0; i < pkgs.length; i++) {
     const w = median(node[i]);
-    let line = `  ${label(pkgs[i])}: wasm in Node ${process.version} ${f(w)} ms (${best(node[i])}), ratio ${(w / n).toFixed(2)}`;
+    const toNative = (x) => (withNative ? `, ratio ${(x / n).toFixed(2)}` : '');
+    let line = `  ${label(pkgs[i])}: wasm in Node ${process.version} ${f(w)} ms (${best(node[i])})${toNative(w)}`;
+    if (i > 0) line += `, paired ratio to ${label(pkgs[0])} ${paired(node, i)}`;
     if (chromium) {
       const c = median(chrome[i]);
-      line += `; in Chromium ${version} (module worker) ${f(c)} ms (${best(chrome[i])}), ratio ${(c / n).toFixed(2)}`;
+      line += `; in Chromium ${version} (module worker) ${f(c)} ms (${best(chrome[i])})${toNative(c)}`;
+      if (i > 0) line += `, paired ratio to ${label(pkgs[0])} ${paired(chrome, i)}`;
     }
     console.log(line);
   }
