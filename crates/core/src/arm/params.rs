@@ -99,7 +99,8 @@ pub struct ArmEstimateParams {
     pub urdf: Option<String>,
 }
 
-/// `impedance`: the desired impedance per translational axis (docs/model.md §§4, 18).
+/// `impedance`: the desired impedance per translational axis and per rotational axis
+/// (docs/model.md §§4, 18.6).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct ArmImpedanceParams {
@@ -111,6 +112,39 @@ pub struct ArmImpedanceParams {
     pub stiffness: [f64; 3],
     /// F_ref per axis, N (force tracking: with Kd = 0 on an axis, Fe settles at F_ref there).
     pub force_reference: [f64; 3],
+    /// The rotational filter's inertia per world axis, kg m^2 (docs/model.md §18.6).
+    #[serde(default = "default_rot_mass")]
+    pub rot_mass: [f64; 3],
+    /// The rotational damping per world axis, N m s/rad: the filter's, and the classical law's
+    /// on `w_d - w` (docs/model.md §§18.6, 19).
+    #[serde(default = "default_rot_damping")]
+    pub rot_damping: [f64; 3],
+    /// The rotational stiffness per world axis, N m/rad: the filter's, and the classical law's
+    /// on `e_o` (docs/model.md §§18.6, 19).
+    #[serde(default = "default_rot_stiffness")]
+    pub rot_stiffness: [f64; 3],
+}
+
+/// The presets' rotational inertia, kg m^2: with [`default_rot_stiffness`] and
+/// [`default_rot_damping`] the rotational filter has the translational one's 10 rad/s and
+/// damping ratio 3 (docs/model.md §18.9).
+pub fn default_rot_mass() -> [f64; 3] {
+    [0.1; 3]
+}
+
+/// The presets' rotational damping, N m s/rad.
+pub fn default_rot_damping() -> [f64; 3] {
+    [6.0; 3]
+}
+
+/// The presets' rotational stiffness, N m/rad.
+pub fn default_rot_stiffness() -> [f64; 3] {
+    [10.0; 3]
+}
+
+/// The presets' null-space damping of the classical law, N m s/rad (docs/model.md §19).
+pub fn default_null_damping() -> f64 {
+    6.0
 }
 
 /// `controller`: (47) or (57) and their options.
@@ -143,8 +177,14 @@ pub struct ArmControllerParams {
     pub model_feedforward: bool,
     /// Per-joint torque limit: "effort" (the URDF's), null (none), a number or one per joint.
     pub torque_limit: Option<TorqueLimit>,
-    /// k_null of the null-space posture velocity, 1/s.
+    /// k_null of the null-space posture: for (47) and (57) the gain of the posture velocity
+    /// `z = -k_null (q - q_rest)`, 1/s; for the classical law the joint stiffness of
+    /// `-k_null (q - q_rest) - d_null qd`, N m/rad (docs/model.md §§18.7, 19).
     pub null_stiffness: f64,
+    /// d_null of the classical law's null-space term, N m s/rad (docs/model.md §19; unused by
+    /// (47) and (57)).
+    #[serde(default = "default_null_damping")]
+    pub null_damping: f64,
     /// The control rate of the sampled loop, Hz (docs/model.md §13); null: the continuous loop.
     #[serde(default)]
     pub rate_hz: Option<f64>,
@@ -276,6 +316,9 @@ impl ArmParams {
                 damping: [60.0; 3],
                 stiffness: [100.0; 3],
                 force_reference: [0.0; 3],
+                rot_mass: default_rot_mass(),
+                rot_damping: default_rot_damping(),
+                rot_stiffness: default_rot_stiffness(),
             },
             controller: ArmControllerParams {
                 kind: ControllerKind::Robust,
@@ -292,6 +335,7 @@ impl ArmParams {
                 model_feedforward: true,
                 torque_limit: Some(TorqueLimit::Named("effort".into())),
                 null_stiffness: 10.0,
+                null_damping: default_null_damping(),
                 rate_hz: None,
                 delay_ticks: 0,
             },
@@ -721,6 +765,24 @@ pub const ARM_SPECS: &[ArmSpec] = &[
         description: "F_ref per axis (with Kd = 0 there, the force settles at it)",
     },
     ArmSpec {
+        path: "impedance.rot_mass",
+        unit: "kg m^2",
+        range: pos(1e4),
+        description: "inertia of the rotational filter per world axis (driven by push.torque)",
+    },
+    ArmSpec {
+        path: "impedance.rot_damping",
+        unit: "N m s/rad",
+        range: r(0.0, 1e5),
+        description: "rotational damping per world axis (the filter's; the classical law's on w_d - w)",
+    },
+    ArmSpec {
+        path: "impedance.rot_stiffness",
+        unit: "N m/rad",
+        range: r(0.0, 1e6),
+        description: "rotational stiffness per world axis (the filter's; the classical law's on e_o)",
+    },
+    ArmSpec {
         path: "controller.gamma",
         unit: "1/s",
         range: r(0.0, 1e4),
@@ -782,9 +844,15 @@ pub const ARM_SPECS: &[ArmSpec] = &[
     },
     ArmSpec {
         path: "controller.null_stiffness",
-        unit: "1/s",
+        unit: "1/s or N m/rad",
         range: r(0.0, 1e3),
-        description: "k_null of the null-space posture velocity",
+        description: "k_null of the null-space posture: robust, adaptive: velocity gain (1/s); classical: joint stiffness (N m/rad)",
+    },
+    ArmSpec {
+        path: "controller.null_damping",
+        unit: "N m s/rad",
+        range: r(0.0, 1e3),
+        description: "d_null of the classical law's null-space term (unused by robust, adaptive)",
     },
     ArmSpec {
         path: "controller.rate_hz",
