@@ -174,7 +174,11 @@ const ARM_CHOICES: [(&str, &str, &str); 7] = [
         "pose | position | planar, or null",
         "the task (null: pose with 6 joints or more, else position)",
     ),
-    ("controller.kind", "robust | adaptive", "(47) or (57)"),
+    (
+        "controller.kind",
+        "robust | adaptive | classical",
+        "(47), (57) or the classical law of docs/model.md §19",
+    ),
     (
         "controller.force_map",
         "transpose | none",

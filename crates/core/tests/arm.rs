@@ -308,21 +308,6 @@ fn the_table_force_settles_at_its_reference() {
     assert!((m.force_steady_n - want).abs() < 0.01 * want, "{m:?}");
 }
 
-#[wasm_bindgen_test(unsupported = test)]
-fn a_urdf_arm_refuses_the_classical_law_by_name() {
-    let mut p = ArmParams::preset("panda-free").unwrap();
-    p.controller.kind = ControllerKind::Classical;
-    let e = p.validate().unwrap_err().to_string();
-    assert!(
-        e.contains("controller.kind") && e.contains("classical"),
-        "{e}"
-    );
-    assert!(
-        ArmStepper::new(&p, None).is_err(),
-        "the stepper validates too"
-    );
-}
-
 /// A change of every live field of `p`: gains, kind, limits, impedance, a wall 2 mm under the
 /// tool, a push, friction and the payload.
 fn live_change(p: &ArmParams) -> ArmParams {

@@ -4,8 +4,15 @@
 #[cfg(all(target_arch = "wasm32", feature = "browser-tests"))]
 wasm_bindgen_test::wasm_bindgen_test_configure!(run_in_browser);
 
-use impedance_core::arm::{ArmParams, ARM_SPECS};
+use impedance_core::apparent::{fit, Apparent, FIT_FROM_S};
+use impedance_core::arm::{
+    base_width, simulate_arm, ArmExternal, ArmLoop, ArmParams, ArmStepper, Task, ARM_SPECS,
+    PANDA_READY,
+};
 use impedance_core::error::ParamError;
+use impedance_core::multibody::{Data, Model};
+use impedance_core::params::ControllerKind;
+use nalgebra::{DMatrix, DVector};
 use serde_json::json;
 use wasm_bindgen_test::wasm_bindgen_test;
 
@@ -87,4 +94,236 @@ fn the_rotational_and_null_space_parameters_are_validated_at_the_edge() {
         .remove("null_damping");
     let old: ArmParams = serde_json::from_value(doc).unwrap();
     assert_eq!(old, ArmParams::preset("panda-free").unwrap());
+}
+
+/// The arm at `q` with the parameters `p`: the task-space inertia
+/// `Lambda = (J M^-1 J^T)^-1` of the first `rows` rows of `J` (`rows` x `rows`), `J` (all six rows)
+/// and `M`.
+fn task_inertia(
+    model: &Model,
+    p: &[f64],
+    q: &[f64],
+    rows: usize,
+) -> (DMatrix<f64>, DMatrix<f64>, DMatrix<f64>) {
+    let n = model.n();
+    let mut d = Data::new(model);
+    model.forward(&mut d, q).unwrap();
+    model.jacobian(&mut d);
+    model.crba(&mut d, p);
+    let m = DMatrix::from_row_slice(n, n, &d.m);
+    let j = DMatrix::from_row_slice(6, n, &d.j);
+    let jt = j.rows(0, rows).into_owned();
+    let minv = m.clone().try_inverse().unwrap();
+    let lambda = (&jt * &minv * jt.transpose()).try_inverse().unwrap();
+    (lambda, j, m)
+}
+
+fn classical_panda() -> ArmParams {
+    let mut p = ArmParams::preset("panda-free").unwrap();
+    p.controller.kind = ControllerKind::Classical;
+    p
+}
+
+#[wasm_bindgen_test(unsupported = test)]
+fn the_classical_law_runs_on_the_panda_with_its_own_terms() {
+    let mut p = ArmParams::build(
+        "panda-free",
+        &[("controller.kind".into(), json!("classical"))],
+    )
+    .unwrap();
+    p.sim.duration = 0.2;
+    p.controller.torque_limit = None;
+    // A posture away from the rest, so that the null-space term works.
+    let mut rest = PANDA_READY.to_vec();
+    rest[2] += 0.3;
+    p.robot.q_rest = Some(rest);
+    let run = simulate_arm(&p, None).unwrap();
+    let n = run.n;
+    for name in ["tm1", "tk1", "tn1", "tm7", "tk7", "tn7"] {
+        assert!(run.col(name).is_some(), "{name} in {:?}", run.columns);
+    }
+    for name in ["tf1", "tg1", "u1", "ur1"] {
+        assert!(run.col(name).is_none(), "{name}");
+    }
+    assert_eq!(run.width(), base_width(n) + 3 * n);
+    let c = |s: &str| run.col(s).unwrap();
+    let mut null_seen = 0.0f64;
+    for i in 0..run.len() {
+        let r = run.row(i);
+        // No filter: the target is the desired position.
+        for a in 0..3 {
+            assert_eq!(r[c(&format!("xt{}", a + 1))], r[c(&format!("xd{}", a + 1))]);
+        }
+        for j in 1..=n {
+            let (tm, tk, tn) = (
+                r[c(&format!("tm{j}"))],
+                r[c(&format!("tk{j}"))],
+                r[c(&format!("tn{j}"))],
+            );
+            let tau = r[c(&format!("tau{j}"))];
+            assert!(
+                (tm + tk + tn - tau).abs() <= 1e-12 * (1.0 + tau.abs()),
+                "row {i} joint {j}: {tm} + {tk} + {tn} != {tau}"
+            );
+            null_seen = null_seen.max(tn.abs());
+        }
+        assert_eq!(r[c("s1")], 0.0);
+        assert_eq!(r[c("v")], 0.0);
+    }
+    assert!(null_seen > 1e-3, "the null-space term works: {null_seen}");
+    // The CSV with its terms has the classical columns after eta.
+    let csv = run.csv(true);
+    let header = csv.lines().next().unwrap();
+    assert!(header.contains("eta,tm1,"), "{header}");
+    assert!(header.ends_with(",tn7"), "{header}");
+    // The kind cannot switch to or from classical in a running loop (its columns).
+    let mut st = ArmStepper::new(&p, None).unwrap();
+    let mut robust = p.clone();
+    robust.controller.kind = ControllerKind::Robust;
+    let e = st.set_params(&robust).unwrap_err().to_string();
+    assert!(e.contains("controller.kind"), "{e}");
+}
+
+#[wasm_bindgen_test(unsupported = test)]
+fn the_null_space_term_leaves_the_task_force_alone() {
+    // J#^T tau_null = Lambda J M^-1 tau_null = 0 (docs/model.md §19): the posture torque does
+    // not reach the task space. Along a run of the circle, with the rest posture away.
+    let mut p = classical_panda();
+    p.plant.payload_mass = 0.0;
+    p.controller.torque_limit = None;
+    p.controller.null_stiffness = 50.0;
+    let mut rest = PANDA_READY.to_vec();
+    rest[0] += 0.4;
+    rest[2] -= 0.3;
+    p.robot.q_rest = Some(rest);
+    let mut st = ArmStepper::new(&p, None).unwrap();
+    let model = st.closed_loop().model().clone();
+    let p_hat = st.closed_loop().p_hat().to_vec();
+    let n = model.n();
+    let mut rows = Vec::new();
+    let mut checked = 0;
+    for _ in 0..20 {
+        st.advance(10, ArmExternal::None, &mut rows).unwrap();
+        rows.clear();
+        st.sample_now(ArmExternal::None, &mut rows).unwrap();
+        let q = st.state()[..n].to_vec();
+        let tn = st.closed_loop().out.control.terms.null.clone();
+        let (lambda, j, m) = task_inertia(&model, &p_hat, &q, 6);
+        let minv = m.try_inverse().unwrap();
+        let back = &lambda * &j * &minv * &tn;
+        let scale = tn.norm() * (&lambda * &j * &minv).norm();
+        assert!(tn.norm() > 0.1, "a posture torque to check: {}", tn.norm());
+        assert!(
+            back.norm() < 1e-10 * scale,
+            "J#^T tau_null = {back} against {scale}"
+        );
+        checked += 1;
+    }
+    assert_eq!(checked, 20);
+}
+
+/// Section 16's fit per axis of the linear system `Lambda xdd + Bd xdot + Kd x = -F_push(t)`
+/// (the arm's own constant mass, the asked-for damping and stiffness), integrated and sampled
+/// as the arm's run is: what the fit reads of a mass that is `Lambda`, coupling included.
+fn fit_of_the_linear_system(p: &ArmParams, lambda: &DMatrix<f64>) -> [Apparent; 3] {
+    let (dt, every) = (p.sim.dt, p.sim.record_every as usize);
+    let steps = (p.sim.duration / dt).round() as usize;
+    let inv = lambda.clone().try_inverse().unwrap();
+    let push = |t: f64| {
+        let on = t >= p.push.start && t < p.push.start + p.push.duration;
+        if on {
+            p.push.force
+        } else {
+            [0.0; 3]
+        }
+    };
+    // State [x (offset from the held point), v]; the arm's offset is x.
+    let f = |t: f64, s: &[f64; 6]| -> [f64; 6] {
+        let fp = push(t);
+        let rhs = DVector::from_fn(3, |a, _| {
+            -fp[a] - p.impedance.damping[a] * s[3 + a] - p.impedance.stiffness[a] * s[a]
+        });
+        let acc = &inv * rhs;
+        [s[3], s[4], s[5], acc[0], acc[1], acc[2]]
+    };
+    let mut s = [0.0; 6];
+    let mut samples = Vec::new();
+    for k in 0..=steps {
+        let t = k as f64 * dt;
+        if k % every == 0 || k == steps {
+            samples.push((t, s, push(t)));
+        }
+        let add = |s: &[f64; 6], d: &[f64; 6], h: f64| std::array::from_fn(|i| s[i] + h * d[i]);
+        let k1 = f(t, &s);
+        let k2 = f(t + dt / 2.0, &add(&s, &k1, dt / 2.0));
+        let k3 = f(t + dt / 2.0, &add(&s, &k2, dt / 2.0));
+        let k4 = f(t + dt, &add(&s, &k3, dt));
+        s = std::array::from_fn(|i| s[i] + dt / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]));
+    }
+    std::array::from_fn(|a| {
+        let rows: Vec<([f64; 3], f64)> = (1..samples.len() - 1)
+            .filter(|&i| samples[i].0 >= FIT_FROM_S)
+            .map(|i| {
+                let (tp, sp, _) = samples[i - 1];
+                let (tn, sn, _) = samples[i + 1];
+                let (_, s, fp) = samples[i];
+                let xdd = (sn[3 + a] - sp[3 + a]) / (tn - tp);
+                ([-xdd, -s[3 + a], -s[a]], fp[a])
+            })
+            .collect();
+        fit(&rows).unwrap()
+    })
+}
+
+#[wasm_bindgen_test(unsupported = test)]
+fn a_push_under_the_classical_law_gives_back_kd_and_the_arms_own_mass() {
+    // docs/model.md §19's data point on the Panda: a perfect model, no friction, the tool held
+    // (position task; the redundant joints held by the null-space term), a push. Section 16's
+    // fit per axis gives back Kd and Bd, and the mass the fit reads of the arm's own task-space
+    // inertia Lambda = (J M^-1 J^T)^-1, not Md. Within 10 % of the linear system's: Lambda
+    // moves with the pose and Jdot qd is left out there (7 % along z, under 1 % along x and y
+    // when last run).
+    let mut p = classical_panda();
+    p.robot.task = Some(Task::Position);
+    p.plant.payload_mass = 0.0;
+    p.trajectory.amplitude = [0.0; 3];
+    p.impedance.mass = [10.0; 3];
+    p.impedance.stiffness = [150.0, 200.0, 250.0];
+    p.impedance.damping = [40.0; 3];
+    p.push.force = [3.0, -2.0, 2.5];
+    p.push.start = 0.5;
+    p.push.duration = 1.5;
+    p.sim.duration = 3.0;
+    p.sim.dt = 2.5e-4;
+    p.sim.record_every = 4;
+    let m = simulate_arm(&p, None).unwrap().metrics();
+    let lp = ArmLoop::new(&p, None).unwrap();
+    let (lambda, _, _) = task_inertia(lp.model(), lp.p_hat(), &PANDA_READY, 3);
+    let linear = fit_of_the_linear_system(&p, &lambda);
+    for (a, fit) in m.apparent_impedance.iter().enumerate() {
+        let fit = fit.expect("the push determines the fit");
+        let (kd, bd) = (p.impedance.stiffness[a], p.impedance.damping[a]);
+        let want = linear[a];
+        eprintln!(
+            "axis {a}: {fit:?}; Lambda_aa = {}; the linear system's fit {want:?}",
+            lambda[(a, a)]
+        );
+        assert!(fit.r2 > 0.99, "axis {a}: {fit:?}");
+        assert!(
+            (fit.stiffness - kd).abs() < 0.03 * kd,
+            "axis {a}: {fit:?} against Kd = {kd}"
+        );
+        assert!(
+            (fit.damping - bd).abs() < 0.06 * bd,
+            "axis {a}: {fit:?} against Bd = {bd}"
+        );
+        assert!(
+            (fit.mass - want.mass).abs() < 0.1 * want.mass,
+            "axis {a}: {fit:?} against Lambda's {want:?}"
+        );
+        assert!(
+            (fit.mass - p.impedance.mass[a]).abs() > 5.0,
+            "not Md: {fit:?}"
+        );
+    }
 }

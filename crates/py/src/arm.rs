@@ -282,7 +282,7 @@ impl ArmStepper {
                 None => py.detach(|| stepper.advance(steps, ext, rows)),
             }
             .map_err(|e| arm_error_of(py, e, self.law.as_deref()))?;
-            let w = arm::columns(self.stepper.closed_loop().model()).len();
+            let w = self.stepper.closed_loop().columns().len();
             Ok((self.rows.len() - before) / w)
         })
     }

@@ -18,10 +18,12 @@ use super::params::{
 use super::task::orientation_error;
 use super::ArmError;
 use crate::control::{
-    Command, ControlError, Controller, Observation, Serial, SerialModel, SerialPose, SerialRobust,
+    Command, ControlError, Controller, Observation, Serial, SerialClassical, SerialModel,
+    SerialPose, SerialRobust,
 };
 use crate::multibody::linalg::{cholesky, cholesky_solve};
 use crate::multibody::{Data, Model, ModelOptions, SHIPPED};
+use crate::params::ControllerKind;
 use crate::params::ForceMap;
 
 /// A force on the tool from outside the run (the page's hand, a test), evaluated at every stage.
@@ -90,6 +92,37 @@ pub struct ArmOutputs {
     pub control: Command<Serial>,
 }
 
+/// The built-in law of `controller.kind`: (47) or (57), or the classical law of docs/model.md §19.
+#[derive(Clone, Debug)]
+enum Builtin {
+    Robust(SerialRobust),
+    Classical(SerialClassical),
+}
+
+impl Builtin {
+    fn new(params: &ArmParams, q_rest: &[f64]) -> Builtin {
+        let (c, threshold) = (&params.controller, params.robot.singular_threshold);
+        match c.kind {
+            ControllerKind::Classical => Builtin::Classical(SerialClassical::new(
+                &params.impedance,
+                c,
+                q_rest,
+                threshold,
+            )),
+            ControllerKind::Robust | ControllerKind::Adaptive => {
+                Builtin::Robust(SerialRobust::new(c, q_rest, threshold))
+            }
+        }
+    }
+
+    fn law(&self) -> &dyn Controller<Serial> {
+        match self {
+            Builtin::Robust(l) => l,
+            Builtin::Classical(l) => l,
+        }
+    }
+}
+
 /// The observation's vectors and matrices, kept between evaluations so that building an
 /// observation allocates nothing (they are moved into it and back).
 #[derive(Clone, Debug)]
@@ -117,7 +150,7 @@ pub struct ArmLoop {
     m: usize,
     rows: [usize; 6],
     /// The built-in law of `controller.kind`.
-    builtin: SerialRobust,
+    builtin: Builtin,
     /// A law from outside, in place of the built-in one.
     custom: Option<Arc<dyn Controller<Serial>>>,
     bufs: ObsBuffers,
@@ -277,6 +310,12 @@ fn fixed_field_changed(old: &ArmParams, new: &ArmParams) -> Option<&'static str>
         ),
         ("sensor", old.sensor != new.sensor),
         (
+            // The classical law records other terms (docs/model.md §19): a run keeps its columns.
+            "controller.kind",
+            (old.controller.kind == ControllerKind::Classical)
+                != (new.controller.kind == ControllerKind::Classical),
+        ),
+        (
             "sim.record_every",
             old.sim.record_every != new.sim.record_every,
         ),
@@ -383,7 +422,7 @@ impl ArmLoop {
             }
             None => q0.clone(),
         };
-        let builtin = SerialRobust::new(&params.controller, &q_rest, r.singular_threshold);
+        let builtin = Builtin::new(params, &q_rest);
         let pl = &params.plant;
         let model = Arc::new(model);
         let dv = |k: usize| DVector::zeros(k);
@@ -498,11 +537,7 @@ impl ArmLoop {
         let viscous = per_joint(&pl.viscous, n, "plant.viscous")?;
         let coulomb = per_joint(&pl.coulomb, n, "plant.coulomb")?;
         let disturbance = per_joint(&pl.disturbance, n, "plant.disturbance")?;
-        self.builtin = SerialRobust::new(
-            &params.controller,
-            &self.q_rest,
-            params.robot.singular_threshold,
-        );
+        self.builtin = Builtin::new(params, &self.q_rest);
         self.limits = limits;
         self.viscous = viscous;
         self.coulomb = coulomb;
@@ -512,6 +547,20 @@ impl ArmLoop {
         self.normal = unit_normal(&params.wall);
         self.params = params.clone();
         Ok(())
+    }
+
+    /// Whether the law in force runs the impedance filter (14) (docs/model.md §19: the classical
+    /// law does not; its `y` stays zero and `X~d = Xd`).
+    fn filtered(&self) -> bool {
+        match &self.custom {
+            Some(c) => c.uses_filter(),
+            None => self.builtin.law().uses_filter(),
+        }
+    }
+
+    /// The recorded columns of this loop's law ([`super::record::columns_for`]).
+    pub fn columns(&self) -> Vec<String> {
+        super::record::columns_for(&self.model, self.params.controller.kind)
     }
 
     /// The per-joint torque limits in force.
@@ -640,10 +689,12 @@ impl ArmLoop {
 
     /// The filter (14) per translational axis driven by `fe`, and the modified target (15):
     /// `(yddot, X~d, X~d_dot, X~d_ddot)`.
+    /// Without the filter (a law that has none) `yddot = 0`, so `y` stays zero.
     fn filter(&self, des: &[[f64; 3]; 3], y: &[f64], yd: &[f64], fe: &[f64; 3]) -> [[f64; 3]; 4] {
         let imp = &self.params.impedance;
         let mut ydd = [0.0; 3];
-        for i in 0..3 {
+        let on = self.filtered();
+        for i in (0..3).filter(|_| on) {
             ydd[i] =
                 (fe[i] - imp.force_reference[i] - imp.damping[i] * yd[i] - imp.stiffness[i] * y[i])
                     / imp.mass[i];
@@ -761,7 +812,7 @@ impl ArmLoop {
         };
         let law: &dyn Controller<Serial> = match &self.custom {
             Some(c) => c.as_ref(),
-            None => &self.builtin,
+            None => self.builtin.law(),
         };
         let result = law.control_into(&obs, &mut self.out.control);
         // The buffers back.

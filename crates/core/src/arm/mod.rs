@@ -37,7 +37,7 @@ pub mod task;
 
 pub use closed_loop::{ArmEvalError, ArmExternal, ArmLoop, ArmOutputs, UrdfSource};
 pub use params::*;
-pub use record::{base_width, columns, ArmMetrics, ArmRun};
+pub use record::{base_width, columns, columns_for, ArmMetrics, ArmRun};
 pub use stepper::{run_to_end, simulate_arm, ArmStepper};
 pub use sweep::ArmSweep;
 

@@ -522,14 +522,6 @@ impl ArmParams {
             });
         }
         self.validate_sampling()?;
-        if self.controller.kind == ControllerKind::Classical {
-            return Err(ParamError::WrongType {
-                path: "controller.kind".into(),
-                message: "\"classical\" (docs/model.md §19) runs the planar arm only; a URDF arm \
-                          runs \"robust\" or \"adaptive\""
-                    .into(),
-            });
-        }
         if let Some(TorqueLimit::Named(name)) = &self.controller.torque_limit {
             if name != "effort" {
                 return Err(ParamError::WrongType {

@@ -5,7 +5,8 @@
 //! (modified target, (15)), `e1..3` (position error), `eo1..3` (orientation error `sin(theta) k`,
 //! zero unless the task is the pose), `fe1..3` (force on the tool), `xdot1..3` (tool velocity),
 //! `tau1..n` (applied torque), `s1..n` (`S_q`), `v` ((34)), `eta`; then the terms of (47) per joint,
-//! written to CSV only when asked: `tm`, `tf`, `tg`, `u`, `ur` (1..n each).
+//! written to CSV only when asked: `tm`, `tf`, `tg`, `u`, `ur` (1..n each), or under the classical
+//! law (docs/model.md §19) `tm` (`C^ qd + G^`), `tk` (`J^T F`), `tn` (the null-space term).
 
 use serde::Serialize;
 
@@ -13,9 +14,25 @@ use super::closed_loop::ArmLoop;
 use super::params::ArmParams;
 use crate::apparent::{fit, Apparent, FIT_FROM_S};
 use crate::multibody::Model;
+use crate::params::ControllerKind;
 
-/// The column names for `model`'s joints.
+/// The column names for `model`'s joints under (47) or (57) ([`columns_for`] of any kind).
 pub fn columns(model: &Model) -> Vec<String> {
+    columns_for(model, ControllerKind::Robust)
+}
+
+/// The terms recorded for `kind`, in order: (47)'s `tm tf tg u ur`, or the classical law's
+/// `tm tk tn` (docs/model.md §19: `C^ qd + G^`, `J^T F`, the null-space term).
+fn term_names(kind: ControllerKind) -> &'static [&'static str] {
+    match kind {
+        ControllerKind::Classical => &["tm", "tk", "tn"],
+        ControllerKind::Robust | ControllerKind::Adaptive => &["tm", "tf", "tg", "u", "ur"],
+    }
+}
+
+/// The column names for `model`'s joints under the law of `kind`: the same base columns for
+/// every kind, then its terms ([`term_names`]).
+pub fn columns_for(model: &Model, kind: ControllerKind) -> Vec<String> {
     let n = model.n();
     let mut c = vec!["t".to_string()];
     let joints = |c: &mut Vec<String>, p: &str| c.extend((1..=n).map(|i| format!("{p}{i}")));
@@ -29,7 +46,7 @@ pub fn columns(model: &Model) -> Vec<String> {
     joints(&mut c, "s");
     c.push("v".into());
     c.push("eta".into());
-    for p in ["tm", "tf", "tg", "u", "ur"] {
+    for p in term_names(kind) {
         joints(&mut c, p);
     }
     c
@@ -55,8 +72,14 @@ pub(crate) fn push_row(rows: &mut Vec<f64>, t: f64, s: &[f64], lp: &ArmLoop) {
     rows.push(c.v);
     rows.push(c.eta);
     let t = &c.terms;
-    for term in [&t.model, &t.force, &t.gamma, &t.u, &t.u_r] {
-        rows.extend_from_slice(term.as_slice());
+    if lp.params().controller.kind == ControllerKind::Classical {
+        for term in [&t.model, &t.impedance, &t.null] {
+            rows.extend_from_slice(term.as_slice());
+        }
+    } else {
+        for term in [&t.model, &t.force, &t.gamma, &t.u, &t.u_r] {
+            rows.extend_from_slice(term.as_slice());
+        }
     }
 }
 
@@ -136,7 +159,7 @@ impl ArmRun {
             params: lp.params().clone(),
             n: model.n(),
             joint_names: model.joints.iter().map(|j| j.name.clone()).collect(),
-            columns: columns(model),
+            columns: lp.columns(),
             data,
             limits: lp.limits().to_vec(),
             joint_limits: model

@@ -6,7 +6,7 @@
 //! (57) ([`Adaptive`], docs/model.md §7) and the classical torque-based impedance controller
 //! ([`Classical`], docs/model.md §19) are instances of [`Controller`] for the planar arm
 //! ([`Planar`]) and for a serial arm from a URDF ([`Serial`], docs/model.md §18, where the
-//! n-joint (47) and (57) are [`SerialRobust`]); so is a law written outside the crate (a Python callable, a course's
+//! n-joint (47) and (57) are [`SerialRobust`], §19's law [`SerialClassical`]); so is a law written outside the crate (a Python callable, a course's
 //! exercise), given to the loop as [`Law::Custom`]. The plant, the sensors, the sampled loop,
 //! the wall, the push, the recording and the metrics are the loop's and stay the same whatever
 //! the law.
@@ -26,6 +26,7 @@
 //! | `robust.rs` | (18)-(28), (34), (39), (47): [`Robust`] |
 //! | `adaptive.rs` | (48)-(57): [`Adaptive`] |
 //! | `classical.rs` | docs/model.md §19: [`Classical`], `J^T (Kd e + Bd edot) + C^ qd + G^` |
+//! | `serial_classical.rs` | docs/model.md §19 on a serial arm: [`SerialClassical`], with the dynamically consistent null-space term |
 
 mod adaptive;
 mod classical;
@@ -33,6 +34,7 @@ mod observation;
 mod planar;
 mod robust;
 mod serial;
+mod serial_classical;
 
 use std::fmt;
 use std::sync::Arc;
@@ -46,6 +48,7 @@ pub use observation::Observation;
 pub use planar::{Planar, PlanarModel, PlanarPose};
 pub use robust::Robust;
 pub use serial::{Serial, SerialModel, SerialPose, SerialRobust};
+pub use serial_classical::SerialClassical;
 
 use crate::dynamics::Body;
 use crate::params::{ControllerKind, Params};
