@@ -327,3 +327,157 @@ fn a_push_under_the_classical_law_gives_back_kd_and_the_arms_own_mass() {
         );
     }
 }
+
+/// The rotation vector of a rotation matrix near the identity (`log`, small angles exact to
+/// third order: `vee(R - R^T) / 2 = sin(theta) k`, corrected by `theta / sin(theta)`).
+fn log_small(r: &nalgebra::Matrix3<f64>) -> [f64; 3] {
+    let v = [
+        0.5 * (r[(2, 1)] - r[(1, 2)]),
+        0.5 * (r[(0, 2)] - r[(2, 0)]),
+        0.5 * (r[(1, 0)] - r[(0, 1)]),
+    ];
+    let s = (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt();
+    let k = if s > 0.0 { s.asin() / s } else { 1.0 };
+    v.map(|x| x * k)
+}
+
+#[wasm_bindgen_test(unsupported = test)]
+fn qp_ddot_is_the_derivative_of_qp_dot_under_a_torque() {
+    // The rotational filter moves the target Exp(-y_o) R_d: its angular velocity and
+    // acceleration enter Xp_dot and Xp_ddot (docs/model.md §18.6), so qp_ddot stays the exact
+    // derivative of qp_dot (the redundant Panda and the square UR5, a torque and a force).
+    for scenario in ["panda", "ur5"] {
+        let mut p = ArmParams::preset("panda-free").unwrap();
+        if scenario == "ur5" {
+            p.robot.model = "ur5".into();
+            p.robot.q0 = Some(vec![0.2, -1.0, 1.5, -0.5, 1.2, 0.3]);
+        }
+        p.robot.task = Some(Task::Pose);
+        p.push.torque = [1.5, -1.0, 2.0];
+        p.push.force = [2.0, 1.0, -1.0];
+        p.push.duration = 10.0;
+        p.sim.dt = 1e-4;
+        let mut st = ArmStepper::new(&p, None).unwrap();
+        let n = st.closed_loop().model().n();
+        let mut rows = Vec::new();
+        let mut seen = Vec::new();
+        for _ in 0..3000 {
+            st.advance(1, ArmExternal::None, &mut rows).unwrap();
+            rows.clear();
+            st.sample_now(ArmExternal::None, &mut rows).unwrap();
+            let o = &st.closed_loop().out.control;
+            seen.push((st.time(), o.qp_dot.clone(), o.qp_ddot.clone()));
+        }
+        let y_o = &st.state()[2 * n + 8..2 * n + 11];
+        assert!(
+            y_o.iter().all(|v| v.abs() > 1e-3),
+            "the torque turns the target: {y_o:?}"
+        );
+        let scale = seen
+            .iter()
+            .flat_map(|(_, _, dd)| dd.iter())
+            .fold(0.0f64, |m, v| m.max(v.abs()));
+        let worst = |k: usize| {
+            let mut worst = 0.0f64;
+            for i in k..seen.len() - k {
+                let (t0, a, _) = &seen[i - k];
+                let (_, _, dd) = &seen[i];
+                let (t2, b, _) = &seen[i + k];
+                for j in 0..a.len() {
+                    let fd = (b[j] - a[j]) / (t2 - t0);
+                    worst = worst.max((fd - dd[j]).abs() / scale);
+                }
+            }
+            worst
+        };
+        let (w1, w2) = (worst(1), worst(2));
+        eprintln!(
+            "{scenario}: qp_ddot against central differences: {w1:e} (h), {w2:e} (2h) of {scale}"
+        );
+        // An exact qp_ddot leaves an O(h^2) error that shrinks about 4 times from 2h to h (a
+        // wrong one does not shrink); the torque's fast filter makes it larger than without
+        // (1.5e-4 on the Panda when last run, against tests/arm.rs's 1e-4 bound).
+        assert!(
+            w1 < 5e-4 && w2 / w1 > 3.0,
+            "{scenario}: qp_ddot against finite differences: {w1:e} (h), {w2:e} (2h)"
+        );
+    }
+}
+
+#[wasm_bindgen_test(unsupported = test)]
+fn a_torque_push_gives_back_the_rotational_stiffness() {
+    // (47) with a perfect model tracks Exp(-y_o) R_d, and the filter rests at
+    // y_o = T / K_o: the tool turns by -T / K_o per world axis (small angles).
+    let mut p = ArmParams::preset("panda-free").unwrap();
+    p.plant.payload_mass = 0.0;
+    p.trajectory.amplitude = [0.0; 3];
+    let k = [10.0, 20.0, 15.0];
+    p.impedance.rot_stiffness = k;
+    // Critically damped: 2 sqrt(K M).
+    p.impedance.rot_damping =
+        std::array::from_fn(|i| 2.0 * (k[i] * p.impedance.rot_mass[i]).sqrt());
+    let torque = [0.3, -0.4, 0.2];
+    p.push.torque = torque;
+    p.push.start = 0.2;
+    p.push.duration = 10.0;
+    p.sim.duration = 2.5;
+    let mut st = ArmStepper::new(&p, None).unwrap();
+    let steps = (p.sim.duration / p.sim.dt).round() as u64;
+    let mut rows = Vec::new();
+    st.advance(steps, ArmExternal::None, &mut rows).unwrap();
+    let lp = st.closed_loop();
+    let model = lp.model();
+    let n = model.n();
+    let mut d = Data::new(model);
+    model.forward(&mut d, &st.state()[..n]).unwrap();
+    let r = d.tool.e;
+    model.forward(&mut d, &PANDA_READY).unwrap();
+    let r_d = d.tool.e;
+    let angle = log_small(&(r * r_d.transpose()));
+    for a in 0..3 {
+        let want = -torque[a] / k[a];
+        eprintln!("axis {a}: the tool turned {} rad, -T/K = {want}", angle[a]);
+        assert!(
+            (angle[a] - want).abs() < 0.03 * want.abs(),
+            "axis {a}: {} rad against -T/K = {want}",
+            angle[a]
+        );
+    }
+    // The tool's position stays where it was held (no force).
+    let x = lp.out.x;
+    let xd = lp.out.xd;
+    for a in 0..3 {
+        assert!(
+            (x[a] - xd[a]).abs() < 1e-3,
+            "axis {a}: {x:?} against {xd:?}"
+        );
+    }
+}
+
+#[wasm_bindgen_test(unsupported = test)]
+fn without_a_torque_the_rotational_filter_stays_exactly_at_rest() {
+    // A force push, a wall: no torque enters, so y_o and y_o_dot stay exactly 0 and the
+    // rotational target is R_d itself (the golden files keep their bits, tests/golden_arm.rs).
+    for scenario in ["panda-free", "panda-table"] {
+        let mut p = ArmParams::preset(scenario).unwrap();
+        p.push.force = [3.0, -2.0, 1.0];
+        p.push.start = 0.1;
+        p.push.duration = 0.2;
+        p.sim.duration = 0.5;
+        let mut st = ArmStepper::new(&p, None).unwrap();
+        let n = st.closed_loop().model().n();
+        let mut rows = Vec::new();
+        st.advance(500, ArmExternal::None, &mut rows).unwrap();
+        let s = st.state();
+        assert_eq!(s.len(), 2 * n + 14);
+        assert!(
+            s[2 * n + 8..].iter().all(|v| *v == 0.0),
+            "{scenario}: {:?}",
+            &s[2 * n + 8..]
+        );
+        assert!(
+            s[2 * n..2 * n + 3].iter().any(|v| *v != 0.0),
+            "the force filter moved"
+        );
+    }
+}

@@ -287,7 +287,7 @@ impl ArmStepper {
         })
     }
 
-    /// The state now: t, q, qd, y, ydot, phi.
+    /// The state now: t, q, qd, y, ydot, phi, y_o, y_o_dot (the rotational filter).
     #[getter]
     fn state<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
         let s = self.stepper.state();
@@ -300,6 +300,8 @@ impl ArmStepper {
             ("y", 2 * n..2 * n + 3),
             ("ydot", 2 * n + 3..2 * n + 6),
             ("phi", 2 * n + 6..2 * n + 8),
+            ("y_o", 2 * n + 8..2 * n + 11),
+            ("y_o_dot", 2 * n + 11..2 * n + 14),
         ] {
             d.set_item(k, PyArray1::from_slice(py, &s[r]))?;
         }

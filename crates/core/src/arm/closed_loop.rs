@@ -1,11 +1,13 @@
 //! [`ArmLoop`]: a URDF arm's closed loop as one ODE (docs/model.md §18), set up once from
 //! [`ArmParams`] and evaluated without allocating.
 //!
-//! State `[q (n), qd (n), y (3), ydot (3), phi^ (2)]`. One evaluation at `t`: the kinematics of
-//! `q`; the plane wall, the push and an external force on the tool; the impedance filter (14)
-//! per translational axis; the modified target `X~d = (p_d - y, R_d)`; the controller; the plant
-//! `M qdd = tau - C qd - G - Fv qd - Fc tanh(qd / v_s) - Td - J^T Fe` with the plant's `p` (the
-//! URDF's plus the payload).
+//! State `[q (n), qd (n), y (3), ydot (3), phi^ (2), y_o (3), y_o_dot (3)]`. One evaluation at
+//! `t`: the kinematics of `q`; the plane wall, the push and an external force on the tool; the
+//! impedance filter (14) per translational axis driven by the force, and per rotational axis
+//! driven by the push's torque `T_e`; the modified target `X~d = (p_d - y, Exp(-y_o) R_d)`
+//! (docs/model.md §18.6); the controller; the plant
+//! `M qdd = tau - C qd - G - Fv qd - Fc tanh(qd / v_s) - Td - J_v^T Fe - J_w^T T_e` with the
+//! plant's `p` (the URDF's plus the payload).
 
 use std::sync::Arc;
 
@@ -15,6 +17,7 @@ use super::params::{
     ArmControllerParams, ArmEstimateParams, ArmParams, ArmPlantParams, PlaneParams, Task,
     TorqueLimit,
 };
+use super::rotation::rotational_target;
 use super::task::orientation_error;
 use super::ArmError;
 use crate::control::{
@@ -167,6 +170,8 @@ pub struct ArmLoop {
     // Workspace.
     jlin: Vec<f64>,
     h: Vec<f64>,
+    /// `J_w^T T_e` of the external torque.
+    jtt: Vec<f64>,
     zeros: Vec<f64>,
     mchol: Vec<f64>,
     /// The outputs of the last evaluation.
@@ -455,6 +460,7 @@ impl ArmLoop {
             q_rest,
             jlin: vec![0.0; 3 * n],
             h: vec![0.0; n],
+            jtt: vec![0.0; n],
             zeros: vec![0.0; n],
             mchol: vec![0.0; n * n],
             out: ArmOutputs {
@@ -573,15 +579,15 @@ impl ArmLoop {
         self.center
     }
 
-    /// The length of the ODE state, `2 n + 8`.
+    /// The length of the ODE state, `2 n + 14`: `[q, qd, y, ydot, phi^, y_o, y_o_dot]`.
     pub fn state_len(&self) -> usize {
-        2 * self.model.n() + 8
+        2 * self.model.n() + 14
     }
 
-    /// The initial state: the start at rest, `y = 0`, `phi^ = phi0`.
+    /// The initial state: the start at rest, `y = 0`, `phi^ = phi0`, `y_o = 0`.
     pub fn initial_state(&self) -> Vec<f64> {
         let n = self.model.n();
-        let mut s = vec![0.0; 2 * n + 8];
+        let mut s = vec![0.0; 2 * n + 14];
         s[..n].copy_from_slice(&self.q0);
         s[2 * n + 6] = self.params.controller.phi0[0];
         s[2 * n + 7] = self.params.controller.phi0[1];
@@ -679,6 +685,42 @@ impl ArmLoop {
         fe
     }
 
+    /// The torque on the tool at `t`, N m (world frame): the push's (docs/model.md §18.8).
+    fn torque(&self, t: f64) -> [f64; 3] {
+        let push = &self.params.push;
+        if t >= push.start && t < push.start + push.duration {
+            push.torque
+        } else {
+            [0.0; 3]
+        }
+    }
+
+    /// The rotational filter per world axis driven by the torque `te` (docs/model.md §18.6):
+    /// `y_o_ddot = (T_e - B_o y_o_dot - K_o y_o) / M_o` (zero for a law without the filter),
+    /// and the modified rotational target with its exact angular velocity and acceleration.
+    fn rot_filter(&self, yo: &[f64], yod: &[f64], te: &[f64; 3]) -> ([f64; 3], RotTarget) {
+        let imp = &self.params.impedance;
+        let mut ydd = [0.0; 3];
+        if self.filtered() {
+            for i in 0..3 {
+                ydd[i] = (te[i] - imp.rot_damping[i] * yod[i] - imp.rot_stiffness[i] * yo[i])
+                    / imp.rot_mass[i];
+            }
+        }
+        let y = [yo[0], yo[1], yo[2]];
+        let yd = [yod[0], yod[1], yod[2]];
+        let (r, w, w_dot) = rotational_target(&self.r_d, &y, &yd, &ydd);
+        (
+            ydd,
+            RotTarget {
+                r,
+                w,
+                w_dot,
+                torque: *te,
+            },
+        )
+    }
+
     /// What perfect sensors read of the state `s` at `t`: the true force on the tool, N.
     pub fn sense(&mut self, t: f64, s: &[f64], ext: &ArmExternal) -> [f64; 3] {
         let n = self.model.n();
@@ -728,8 +770,22 @@ impl ArmLoop {
         let (p, rot, pdot, w) = self.kinematics(q_m, qd_m);
         let [_, xt, xt_dot, xt_ddot] = self.filter(&des, &rest[0..3], &rest[3..6], &fe_m);
         let phi = [rest[6], rest[7]];
+        // The torque is measured exactly (no noise is drawn for it, so the force channels'
+        // noise keeps its sequence), at the tick.
+        let te = self.torque(t);
+        let (_, rt) = self.rot_filter(&rest[8..11], &rest[11..14], &te);
         let k = Kinematics { p, rot, pdot, w };
-        self.run_law(t, q_m, qd_m, &k, &des, [xt, xt_dot, xt_ddot], fe_m, phi)
+        self.run_law(
+            t,
+            q_m,
+            qd_m,
+            &k,
+            &des,
+            [xt, xt_dot, xt_ddot],
+            &rt,
+            fe_m,
+            phi,
+        )
     }
 
     /// The law on an observation of `q`, `qd` (whose kinematics `k` are in the workspace), the
@@ -744,13 +800,14 @@ impl ArmLoop {
         k: &Kinematics,
         des: &[[f64; 3]; 3],
         target: [[f64; 3]; 3],
+        rt: &RotTarget,
         fe: [f64; 3],
         phi: [f64; 2],
     ) -> Result<(), ArmEvalError> {
         let n = self.model.n();
         let [xt, xt_dot, xt_ddot] = target;
         let (p, rot, pdot, w) = (k.p, k.rot, k.pdot, k.w);
-        let (e_o, e_o_dot) = orientation_error(&self.r_d, &Vector3::zeros(), &rot, &w);
+        let (e_o, e_o_dot) = orientation_error(&rt.r, &rt.w, &rot, &w);
         let decay = libm::exp(-self.params.controller.beta * t);
         let data = &self.data;
         // The observation, from buffers moved in and back.
@@ -802,10 +859,13 @@ impl ArmLoop {
                 m: self.m,
                 rows: self.rows,
                 rotation: m3(&rot),
-                rotation_d: m3(&self.r_d),
+                rotation_d: m3(&rt.r),
                 omega: [w[0], w[1], w[2]],
                 e_o: [e_o[0], e_o[1], e_o[2]],
                 e_o_dot: [e_o_dot[0], e_o_dot[1], e_o_dot[2]],
+                omega_t: [rt.w[0], rt.w[1], rt.w[2]],
+                omega_t_dot: [rt.w_dot[0], rt.w_dot[1], rt.w_dot[2]],
+                torque: rt.torque,
             },
             phi,
             model: &self.estimate,
@@ -879,10 +939,20 @@ impl ArmLoop {
         for i in 0..3 {
             e[i] = xt[i] - p[i];
         }
+        // The rotational filter, driven by the true torque (also between the sampled loop's
+        // ticks: the torque is not held).
+        let te = self.torque(t);
+        let (yodd, rt) = self.rot_filter(&rest[8..11], &rest[11..14], &te);
+        let torqued = te.iter().any(|v| *v != 0.0);
         self.jlin.copy_from_slice(&self.data.j[..3 * n]);
+        if torqued {
+            for i in 0..n {
+                self.jtt[i] = (0..3).map(|r| self.data.j[(r + 3) * n + i] * te[r]).sum();
+            }
+        }
         if held.is_none() {
             let k = Kinematics { p, rot, pdot, w };
-            self.run_law(t, q, qd, &k, &des, [xt, xt_dot, xt_ddot], fe3, phi)?;
+            self.run_law(t, q, qd, &k, &des, [xt, xt_dot, xt_ddot], &rt, fe3, phi)?;
         }
         // The plant (1): M qdd = tau - (C qd + G) - friction - J^T Fe.
         let model = &self.model;
@@ -900,6 +970,9 @@ impl ArmLoop {
                 - self.coulomb[i] * crate::fastmath::tanh(qd[i] * self.inv_vs)
                 - self.disturbance[i]
                 - jtf;
+            if torqued {
+                qdd[i] -= self.jtt[i];
+            }
         }
         if !cholesky(&mut self.mchol, n) {
             return Err(ArmEvalError::InertiaSingular);
@@ -909,7 +982,9 @@ impl ArmLoop {
         ds[2 * n..2 * n + 3].copy_from_slice(yd);
         ds[2 * n + 3..2 * n + 6].copy_from_slice(&ydd);
         ds[2 * n + 6..2 * n + 8].copy_from_slice(&self.out.control.phi_dot);
-        let (e_o, _) = orientation_error(&self.r_d, &Vector3::zeros(), &rot, &w);
+        ds[2 * n + 8..2 * n + 11].copy_from_slice(&rest[11..14]);
+        ds[2 * n + 11..2 * n + 14].copy_from_slice(&yodd);
+        let (e_o, _) = orientation_error(&rt.r, &rt.w, &rot, &w);
         let o = &mut self.out;
         o.x = [p[0], p[1], p[2]];
         o.xd = des[0];
@@ -924,6 +999,15 @@ impl ArmLoop {
         o.xdot = [pdot[0], pdot[1], pdot[2]];
         Ok(())
     }
+}
+
+/// The modified rotational target `Exp(-y_o) R_d` with its angular velocity and acceleration
+/// (world frame), and the torque that drives it, N m.
+struct RotTarget {
+    r: Matrix3<f64>,
+    w: Vector3<f64>,
+    w_dot: Vector3<f64>,
+    torque: [f64; 3],
 }
 
 /// The tool's kinematics at one state: position, rotation, velocity, angular velocity.

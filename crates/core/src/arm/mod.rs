@@ -8,6 +8,7 @@
 //! | file | what |
 //! |---|---|
 //! | `params.rs` | [`ArmParams`]: names, presets `panda-free`, `panda-table`, `panda-adaptive`, ranges |
+//! | `rotation.rs` | the rotational filter's target `Exp(-y_o) R_d`, its exact angular velocity and acceleration |
 //! | `task.rs` | the pose error and its exact derivative; `qp_dot`, `qp_ddot` by `J^-1` or `J+` (21), (22) |
 //! | `ik.rs` | the start by inverse kinematics |
 //! | `closed_loop.rs` | [`ArmLoop`]: the ODE, the environment, the filter (14), the law, the clamp, the plant (1) |
@@ -31,6 +32,7 @@ mod closed_loop;
 mod ik;
 mod params;
 mod record;
+pub mod rotation;
 mod stepper;
 mod sweep;
 pub mod task;

@@ -209,7 +209,7 @@ pub struct PlaneParams {
     pub damping: f64,
 }
 
-/// `push`: a 3-D force on the tool's origin.
+/// `push`: a 3-D force on the tool's origin, and a torque on the tool.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct ArmPushParams {
@@ -219,6 +219,11 @@ pub struct ArmPushParams {
     pub start: f64,
     /// How long it lasts, s.
     pub duration: f64,
+    /// A torque on the tool over the same interval, N m (world frame; the torque the tool
+    /// exerts, as `force` is): the plant feels `J_w^T` of it and it drives the rotational
+    /// filter (docs/model.md §18.6).
+    #[serde(default)]
+    pub torque: [f64; 3],
 }
 
 /// `trajectory`: `p_d,i(t) = c_i + a_i sin(w t + phi_i)`; the orientation held at the start's.
@@ -350,6 +355,7 @@ impl ArmParams {
                 force: [0.0; 3],
                 start: 0.0,
                 duration: 0.0,
+                torque: [0.0; 3],
             },
             trajectory: ArmTrajectoryParams {
                 center: None,
@@ -911,6 +917,12 @@ pub const ARM_SPECS: &[ArmSpec] = &[
         unit: "N",
         range: r(-1e4, 1e4),
         description: "a force on the tool, world frame",
+    },
+    ArmSpec {
+        path: "push.torque",
+        unit: "N m",
+        range: r(-1e4, 1e4),
+        description: "a torque on the tool, world frame (drives the rotational filter)",
     },
     ArmSpec {
         path: "push.start",

@@ -136,7 +136,7 @@ impl ArmStepper {
         self.k as f64 * self.dt
     }
 
-    /// The ODE state `[q, qd, y, ydot, phi^]`.
+    /// The ODE state `[q, qd, y, ydot, phi^, y_o, y_o_dot]`.
     pub fn state(&self) -> &[f64] {
         &self.s
     }

@@ -53,12 +53,21 @@ pub struct SerialPose {
     pub e_o: [f64; 3],
     /// Its exact time derivative.
     pub e_o_dot: [f64; 3],
+    /// The angular velocity of the modified target `R~d = Exp(-y_o) R_d`, rad/s (world frame;
+    /// zero without an external torque, docs/model.md §18.6).
+    pub omega_t: [f64; 3],
+    /// Its exact derivative, rad/s^2.
+    pub omega_t_dot: [f64; 3],
+    /// The measured torque on the tool, N m (world frame): the angular part of the force
+    /// feed-forward `J^T Fe`.
+    pub torque: [f64; 3],
 }
 
 impl SerialPose {
     /// The task error `e` (m entries: `X~d - X` on the task's translational rows, `e_o` on the
     /// rotational ones), its derivative `e'`, and the target's `X~d_dot`, `X~d_ddot` on the
-    /// task's rows (zero on the rotational ones: the orientation target is held).
+    /// task's rows (on the rotational ones the modified target's angular velocity and
+    /// acceleration, zero without an external torque).
     #[inline(always)]
     fn task_vectors(&self, obs: &Observation<'_, Serial>) -> [[f64; 6]; 4] {
         let mut v = [[0.0; 6]; 4];
@@ -71,6 +80,8 @@ impl SerialPose {
             } else {
                 v[0][k] = self.e_o[r - 3];
                 v[1][k] = self.e_o_dot[r - 3];
+                v[2][k] = self.omega_t[r - 3];
+                v[3][k] = self.omega_t_dot[r - 3];
             }
         }
         v
@@ -350,6 +361,14 @@ impl Controller<Serial> for SerialRobust {
             ForceMap::Transpose => {
                 for i in 0..n {
                     t.force[i] = (0..3).map(|r| o.j[(r, i)] * o.fe[r]).sum();
+                }
+                // J_w^T of an external torque (none in most runs: their bits stay).
+                let torque = &pose.torque;
+                if torque.iter().any(|v| *v != 0.0) {
+                    for i in 0..n {
+                        let jt: f64 = (0..3).map(|r| o.j[(r + 3, i)] * torque[r]).sum();
+                        t.force[i] += jt;
+                    }
                 }
             }
             ForceMap::Inverse | ForceMap::None => t.force.fill(0.0),
