@@ -45,7 +45,8 @@ pub struct SerialPose {
     pub rows: [usize; 6],
     /// The tool's rotation `R` in the world frame (row-major).
     pub rotation: [[f64; 3]; 3],
-    /// The desired rotation `R_d` (held at the start's).
+    /// The target rotation `Exp(-y_o) R_d` (`R_d` held at the start's; `y_o` the rotational
+    /// filter's, zero without an external torque, docs/model.md §18.6).
     pub rotation_d: [[f64; 3]; 3],
     /// The tool's angular velocity `w`, rad/s (world frame).
     pub omega: [f64; 3],
@@ -150,8 +151,10 @@ impl Arm for Serial {
     type Pose = SerialPose;
     type Model = SerialModel;
 
-    /// `R`, `R_d` (3 x 3), `omega`, `e_o`, `e_o_dot` (3) and `task_rows` (m: the rows of the
-    /// 6 x n `J` that make the task, 0-2 linear, 3-5 angular).
+    /// `R`, `R_d` (3 x 3; the modified target `Exp(-y_o) R_d`), `omega`, `e_o`, `e_o_dot`,
+    /// `omega_t`, `omega_t_dot` (the target's angular velocity and acceleration), `torque` (3)
+    /// and `task_rows` (m: the rows of the 6 x n `J` that make the task, 0-2 linear, 3-5
+    /// angular).
     fn pose_arrays(p: &SerialPose) -> Vec<(&'static str, (usize, usize), Vec<f64>)> {
         let col_major = |r: &[[f64; 3]; 3]| (0..9).map(|k| r[k % 3][k / 3]).collect();
         vec![
@@ -160,6 +163,9 @@ impl Arm for Serial {
             ("omega", (3, 1), p.omega.to_vec()),
             ("e_o", (3, 1), p.e_o.to_vec()),
             ("e_o_dot", (3, 1), p.e_o_dot.to_vec()),
+            ("omega_t", (3, 1), p.omega_t.to_vec()),
+            ("omega_t_dot", (3, 1), p.omega_t_dot.to_vec()),
+            ("torque", (3, 1), p.torque.to_vec()),
             (
                 "task_rows",
                 (p.m, 1),

@@ -53,7 +53,8 @@ pub struct SerialClassical {
     d_null: f64,
     q_rest: Vec<f64>,
     singular_threshold: f64,
-    scratch: Mutex<Scratch>,
+    /// On the heap: the workspace holds a whole `Data`.
+    scratch: Mutex<Box<Scratch>>,
 }
 
 impl SerialClassical {
@@ -73,7 +74,7 @@ impl SerialClassical {
             d_null: c.null_damping,
             q_rest: q_rest.to_vec(),
             singular_threshold,
-            scratch: Mutex::new(Scratch::default()),
+            scratch: Mutex::new(Box::default()),
         }
     }
 }
@@ -87,7 +88,7 @@ impl Clone for SerialClassical {
             d_null: self.d_null,
             q_rest: self.q_rest.clone(),
             singular_threshold: self.singular_threshold,
-            scratch: Mutex::new(Scratch::default()),
+            scratch: Mutex::new(Box::default()),
         }
     }
 }
@@ -120,7 +121,7 @@ impl Controller<Serial> for SerialClassical {
         let model = o.model.model();
         let p_hat = o.model.p_hat();
         let mut guard = self.scratch.lock().unwrap_or_else(|e| e.into_inner());
-        let sc = &mut *guard;
+        let sc = &mut **guard;
         if sc.zeros.len() != n {
             sc.data = Some(Data::new(model));
             sc.jt = vec![0.0; 6 * n];

@@ -26,8 +26,9 @@ class Observation:
 
     Planar arm: q, qd (2), x ... fe (2), J and Jdot (2 x 2). URDF arm: q, qd (n), x ... fe (the
     tool's 3 translational axes, world frame), J and Jdot (6 x n: linear rows, then angular),
-    M_hat and C_hat (n x n), G_hat (n), p_hat (10 n), W (n x 10 n), and ``pose`` with R, R_d,
-    omega, e_o, e_o_dot and task_rows."""
+    M_hat and C_hat (n x n), G_hat (n), p_hat (10 n), W (n x 10 n), and ``pose`` with R, R_d
+    (the target, Exp(-y_o) R_d), omega, e_o, e_o_dot, omega_t and omega_t_dot (the target's
+    angular velocity and acceleration), torque (the push's, N m) and task_rows."""
 
     fields: List[str]
     @property
