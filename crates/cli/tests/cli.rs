@@ -564,6 +564,69 @@ fn classical_runs_with_its_own_terms_and_its_metrics() {
 }
 
 #[test]
+fn the_panda_runs_the_classical_law_with_its_own_terms() {
+    // docs/model.md §19 on a URDF arm: tm, tk, tn per joint after eta, tau their sum (before a
+    // clamp: none here), X~d = Xd; the new names listed with their units.
+    let o = cli(&[
+        "run",
+        "--scenario",
+        "panda-free",
+        "--set",
+        "controller.kind=classical",
+        "--set",
+        "controller.torque_limit=null",
+        "--set",
+        "sim.duration=0.05",
+        "--csv",
+        "-",
+        "--terms",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let text = stdout(&o);
+    let mut lines = text.lines();
+    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+    let col = |name: &str| header.iter().position(|h| *h == name).unwrap();
+    assert_eq!(header[col("eta") + 1], "tm1");
+    assert_eq!(header.last(), Some(&"tn7"));
+    assert!(!header.contains(&"tf1"));
+    for line in lines {
+        let c: Vec<f64> = line.split(',').map(|c| c.parse().unwrap()).collect();
+        for j in 1..=7 {
+            let sum =
+                c[col(&format!("tm{j}"))] + c[col(&format!("tk{j}"))] + c[col(&format!("tn{j}"))];
+            let tau = c[col(&format!("tau{j}"))];
+            assert!((sum - tau).abs() <= 1e-12 * (1.0 + tau.abs()), "{line}");
+        }
+        assert_eq!(c[col("xt3")], c[col("xd3")], "{line}");
+    }
+    let o = cli(&["params", "-s", "panda-free"]);
+    let listed = stdout(&o);
+    for (name, unit) in [
+        ("impedance.rot_stiffness", "N m/rad"),
+        ("impedance.rot_damping", "N m s/rad"),
+        ("impedance.rot_mass", "kg m^2"),
+        ("controller.null_damping", "N m s/rad"),
+        ("push.torque", "N m"),
+    ] {
+        let line = listed
+            .lines()
+            .find(|l| l.starts_with(name))
+            .unwrap_or_default();
+        assert!(line.contains(unit), "{name}: {line}");
+    }
+    assert_error(
+        &cli(&[
+            "run",
+            "-s",
+            "panda-free",
+            "--set",
+            "impedance.rot_stiffness=[1,-1,1]",
+        ]),
+        &["impedance.rot_stiffness[1]", "-1"],
+    );
+}
+
+#[test]
 fn events_from_set_and_from_a_file_are_the_same_run() {
     let dir = tempfile::tempdir().unwrap();
     let file = dir.path().join("events.json");
