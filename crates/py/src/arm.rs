@@ -282,12 +282,12 @@ impl ArmStepper {
                 None => py.detach(|| stepper.advance(steps, ext, rows)),
             }
             .map_err(|e| arm_error_of(py, e, self.law.as_deref()))?;
-            let w = arm::columns(self.stepper.closed_loop().model()).len();
+            let w = self.stepper.closed_loop().columns().len();
             Ok((self.rows.len() - before) / w)
         })
     }
 
-    /// The state now: t, q, qd, y, ydot, phi.
+    /// The state now: t, q, qd, y, ydot, phi, y_o, y_o_dot (the rotational filter).
     #[getter]
     fn state<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
         let s = self.stepper.state();
@@ -300,6 +300,8 @@ impl ArmStepper {
             ("y", 2 * n..2 * n + 3),
             ("ydot", 2 * n + 3..2 * n + 6),
             ("phi", 2 * n + 6..2 * n + 8),
+            ("y_o", 2 * n + 8..2 * n + 11),
+            ("y_o_dot", 2 * n + 11..2 * n + 14),
         ] {
             d.set_item(k, PyArray1::from_slice(py, &s[r]))?;
         }

@@ -1,11 +1,13 @@
 //! [`ArmLoop`]: a URDF arm's closed loop as one ODE (docs/model.md §18), set up once from
 //! [`ArmParams`] and evaluated without allocating.
 //!
-//! State `[q (n), qd (n), y (3), ydot (3), phi^ (2)]`. One evaluation at `t`: the kinematics of
-//! `q`; the plane wall, the push and an external force on the tool; the impedance filter (14)
-//! per translational axis; the modified target `X~d = (p_d - y, R_d)`; the controller; the plant
-//! `M qdd = tau - C qd - G - Fv qd - Fc tanh(qd / v_s) - Td - J^T Fe` with the plant's `p` (the
-//! URDF's plus the payload).
+//! State `[q (n), qd (n), y (3), ydot (3), phi^ (2), y_o (3), y_o_dot (3)]`. One evaluation at
+//! `t`: the kinematics of `q`; the plane wall, the push and an external force on the tool; the
+//! impedance filter (14) per translational axis driven by the force, and per rotational axis
+//! driven by the push's torque `T_e`; the modified target `X~d = (p_d - y, Exp(-y_o) R_d)`
+//! (docs/model.md §18.6); the controller; the plant
+//! `M qdd = tau - C qd - G - Fv qd - Fc tanh(qd / v_s) - Td - J_v^T Fe - J_w^T T_e` with the
+//! plant's `p` (the URDF's plus the payload).
 
 use std::sync::Arc;
 
@@ -15,13 +17,16 @@ use super::params::{
     ArmControllerParams, ArmEstimateParams, ArmParams, ArmPlantParams, PlaneParams, Task,
     TorqueLimit,
 };
+use super::rotation::rotational_target;
 use super::task::orientation_error;
 use super::ArmError;
 use crate::control::{
-    Command, ControlError, Controller, Observation, Serial, SerialModel, SerialPose, SerialRobust,
+    Command, ControlError, Controller, Observation, Serial, SerialClassical, SerialModel,
+    SerialPose, SerialRobust,
 };
 use crate::multibody::linalg::{cholesky, cholesky_solve};
 use crate::multibody::{Data, Model, ModelOptions, SHIPPED};
+use crate::params::ControllerKind;
 use crate::params::ForceMap;
 
 /// A force on the tool from outside the run (the page's hand, a test), evaluated at every stage.
@@ -90,6 +95,37 @@ pub struct ArmOutputs {
     pub control: Command<Serial>,
 }
 
+/// The built-in law of `controller.kind`: (47) or (57), or the classical law of docs/model.md §19.
+#[derive(Clone, Debug)]
+enum Builtin {
+    Robust(SerialRobust),
+    Classical(SerialClassical),
+}
+
+impl Builtin {
+    fn new(params: &ArmParams, q_rest: &[f64]) -> Builtin {
+        let (c, threshold) = (&params.controller, params.robot.singular_threshold);
+        match c.kind {
+            ControllerKind::Classical => Builtin::Classical(SerialClassical::new(
+                &params.impedance,
+                c,
+                q_rest,
+                threshold,
+            )),
+            ControllerKind::Robust | ControllerKind::Adaptive => {
+                Builtin::Robust(SerialRobust::new(c, q_rest, threshold))
+            }
+        }
+    }
+
+    fn law(&self) -> &dyn Controller<Serial> {
+        match self {
+            Builtin::Robust(l) => l,
+            Builtin::Classical(l) => l,
+        }
+    }
+}
+
 /// The observation's vectors and matrices, kept between evaluations so that building an
 /// observation allocates nothing (they are moved into it and back).
 #[derive(Clone, Debug)]
@@ -117,7 +153,7 @@ pub struct ArmLoop {
     m: usize,
     rows: [usize; 6],
     /// The built-in law of `controller.kind`.
-    builtin: SerialRobust,
+    builtin: Builtin,
     /// A law from outside, in place of the built-in one.
     custom: Option<Arc<dyn Controller<Serial>>>,
     bufs: ObsBuffers,
@@ -134,6 +170,8 @@ pub struct ArmLoop {
     // Workspace.
     jlin: Vec<f64>,
     h: Vec<f64>,
+    /// `J_w^T T_e` of the external torque.
+    jtt: Vec<f64>,
     zeros: Vec<f64>,
     mchol: Vec<f64>,
     /// The outputs of the last evaluation.
@@ -277,6 +315,12 @@ fn fixed_field_changed(old: &ArmParams, new: &ArmParams) -> Option<&'static str>
         ),
         ("sensor", old.sensor != new.sensor),
         (
+            // The classical law records other terms (docs/model.md §19): a run keeps its columns.
+            "controller.kind",
+            (old.controller.kind == ControllerKind::Classical)
+                != (new.controller.kind == ControllerKind::Classical),
+        ),
+        (
             "sim.record_every",
             old.sim.record_every != new.sim.record_every,
         ),
@@ -383,7 +427,7 @@ impl ArmLoop {
             }
             None => q0.clone(),
         };
-        let builtin = SerialRobust::new(&params.controller, &q_rest, r.singular_threshold);
+        let builtin = Builtin::new(params, &q_rest);
         let pl = &params.plant;
         let model = Arc::new(model);
         let dv = |k: usize| DVector::zeros(k);
@@ -416,6 +460,7 @@ impl ArmLoop {
             q_rest,
             jlin: vec![0.0; 3 * n],
             h: vec![0.0; n],
+            jtt: vec![0.0; n],
             zeros: vec![0.0; n],
             mchol: vec![0.0; n * n],
             out: ArmOutputs {
@@ -498,11 +543,7 @@ impl ArmLoop {
         let viscous = per_joint(&pl.viscous, n, "plant.viscous")?;
         let coulomb = per_joint(&pl.coulomb, n, "plant.coulomb")?;
         let disturbance = per_joint(&pl.disturbance, n, "plant.disturbance")?;
-        self.builtin = SerialRobust::new(
-            &params.controller,
-            &self.q_rest,
-            params.robot.singular_threshold,
-        );
+        self.builtin = Builtin::new(params, &self.q_rest);
         self.limits = limits;
         self.viscous = viscous;
         self.coulomb = coulomb;
@@ -512,6 +553,20 @@ impl ArmLoop {
         self.normal = unit_normal(&params.wall);
         self.params = params.clone();
         Ok(())
+    }
+
+    /// Whether the law in force runs the impedance filter (14) (docs/model.md §19: the classical
+    /// law does not; its `y` stays zero and `X~d = Xd`).
+    fn filtered(&self) -> bool {
+        match &self.custom {
+            Some(c) => c.uses_filter(),
+            None => self.builtin.law().uses_filter(),
+        }
+    }
+
+    /// The recorded columns of this loop's law ([`super::record::columns_for`]).
+    pub fn columns(&self) -> Vec<String> {
+        super::record::columns_for(&self.model, self.params.controller.kind)
     }
 
     /// The per-joint torque limits in force.
@@ -524,15 +579,15 @@ impl ArmLoop {
         self.center
     }
 
-    /// The length of the ODE state, `2 n + 8`.
+    /// The length of the ODE state, `2 n + 14`: `[q, qd, y, ydot, phi^, y_o, y_o_dot]`.
     pub fn state_len(&self) -> usize {
-        2 * self.model.n() + 8
+        2 * self.model.n() + 14
     }
 
-    /// The initial state: the start at rest, `y = 0`, `phi^ = phi0`.
+    /// The initial state: the start at rest, `y = 0`, `phi^ = phi0`, `y_o = 0`.
     pub fn initial_state(&self) -> Vec<f64> {
         let n = self.model.n();
-        let mut s = vec![0.0; 2 * n + 8];
+        let mut s = vec![0.0; 2 * n + 14];
         s[..n].copy_from_slice(&self.q0);
         s[2 * n + 6] = self.params.controller.phi0[0];
         s[2 * n + 7] = self.params.controller.phi0[1];
@@ -630,6 +685,42 @@ impl ArmLoop {
         fe
     }
 
+    /// The torque on the tool at `t`, N m (world frame): the push's (docs/model.md §18.8).
+    fn torque(&self, t: f64) -> [f64; 3] {
+        let push = &self.params.push;
+        if t >= push.start && t < push.start + push.duration {
+            push.torque
+        } else {
+            [0.0; 3]
+        }
+    }
+
+    /// The rotational filter per world axis driven by the torque `te` (docs/model.md §18.6):
+    /// `y_o_ddot = (T_e - B_o y_o_dot - K_o y_o) / M_o` (zero for a law without the filter),
+    /// and the modified rotational target with its exact angular velocity and acceleration.
+    fn rot_filter(&self, yo: &[f64], yod: &[f64], te: &[f64; 3]) -> ([f64; 3], RotTarget) {
+        let imp = &self.params.impedance;
+        let mut ydd = [0.0; 3];
+        if self.filtered() {
+            for i in 0..3 {
+                ydd[i] = (te[i] - imp.rot_damping[i] * yod[i] - imp.rot_stiffness[i] * yo[i])
+                    / imp.rot_mass[i];
+            }
+        }
+        let y = [yo[0], yo[1], yo[2]];
+        let yd = [yod[0], yod[1], yod[2]];
+        let (r, w, w_dot) = rotational_target(&self.r_d, &y, &yd, &ydd);
+        (
+            ydd,
+            RotTarget {
+                r,
+                w,
+                w_dot,
+                torque: *te,
+            },
+        )
+    }
+
     /// What perfect sensors read of the state `s` at `t`: the true force on the tool, N.
     pub fn sense(&mut self, t: f64, s: &[f64], ext: &ArmExternal) -> [f64; 3] {
         let n = self.model.n();
@@ -640,10 +731,12 @@ impl ArmLoop {
 
     /// The filter (14) per translational axis driven by `fe`, and the modified target (15):
     /// `(yddot, X~d, X~d_dot, X~d_ddot)`.
+    /// Without the filter (a law that has none) `yddot = 0`, so `y` stays zero.
     fn filter(&self, des: &[[f64; 3]; 3], y: &[f64], yd: &[f64], fe: &[f64; 3]) -> [[f64; 3]; 4] {
         let imp = &self.params.impedance;
         let mut ydd = [0.0; 3];
-        for i in 0..3 {
+        let on = self.filtered();
+        for i in (0..3).filter(|_| on) {
             ydd[i] =
                 (fe[i] - imp.force_reference[i] - imp.damping[i] * yd[i] - imp.stiffness[i] * y[i])
                     / imp.mass[i];
@@ -677,8 +770,22 @@ impl ArmLoop {
         let (p, rot, pdot, w) = self.kinematics(q_m, qd_m);
         let [_, xt, xt_dot, xt_ddot] = self.filter(&des, &rest[0..3], &rest[3..6], &fe_m);
         let phi = [rest[6], rest[7]];
+        // The torque is measured exactly (no noise is drawn for it, so the force channels'
+        // noise keeps its sequence), at the tick.
+        let te = self.torque(t);
+        let (_, rt) = self.rot_filter(&rest[8..11], &rest[11..14], &te);
         let k = Kinematics { p, rot, pdot, w };
-        self.run_law(t, q_m, qd_m, &k, &des, [xt, xt_dot, xt_ddot], fe_m, phi)
+        self.run_law(
+            t,
+            q_m,
+            qd_m,
+            &k,
+            &des,
+            [xt, xt_dot, xt_ddot],
+            &rt,
+            fe_m,
+            phi,
+        )
     }
 
     /// The law on an observation of `q`, `qd` (whose kinematics `k` are in the workspace), the
@@ -693,13 +800,14 @@ impl ArmLoop {
         k: &Kinematics,
         des: &[[f64; 3]; 3],
         target: [[f64; 3]; 3],
+        rt: &RotTarget,
         fe: [f64; 3],
         phi: [f64; 2],
     ) -> Result<(), ArmEvalError> {
         let n = self.model.n();
         let [xt, xt_dot, xt_ddot] = target;
         let (p, rot, pdot, w) = (k.p, k.rot, k.pdot, k.w);
-        let (e_o, e_o_dot) = orientation_error(&self.r_d, &Vector3::zeros(), &rot, &w);
+        let (e_o, e_o_dot) = orientation_error(&rt.r, &rt.w, &rot, &w);
         let decay = libm::exp(-self.params.controller.beta * t);
         let data = &self.data;
         // The observation, from buffers moved in and back.
@@ -751,17 +859,20 @@ impl ArmLoop {
                 m: self.m,
                 rows: self.rows,
                 rotation: m3(&rot),
-                rotation_d: m3(&self.r_d),
+                rotation_d: m3(&rt.r),
                 omega: [w[0], w[1], w[2]],
                 e_o: [e_o[0], e_o[1], e_o[2]],
                 e_o_dot: [e_o_dot[0], e_o_dot[1], e_o_dot[2]],
+                omega_t: [rt.w[0], rt.w[1], rt.w[2]],
+                omega_t_dot: [rt.w_dot[0], rt.w_dot[1], rt.w_dot[2]],
+                torque: rt.torque,
             },
             phi,
             model: &self.estimate,
         };
         let law: &dyn Controller<Serial> = match &self.custom {
             Some(c) => c.as_ref(),
-            None => &self.builtin,
+            None => self.builtin.law(),
         };
         let result = law.control_into(&obs, &mut self.out.control);
         // The buffers back.
@@ -828,10 +939,20 @@ impl ArmLoop {
         for i in 0..3 {
             e[i] = xt[i] - p[i];
         }
+        // The rotational filter, driven by the true torque (also between the sampled loop's
+        // ticks: the torque is not held).
+        let te = self.torque(t);
+        let (yodd, rt) = self.rot_filter(&rest[8..11], &rest[11..14], &te);
+        let torqued = te.iter().any(|v| *v != 0.0);
         self.jlin.copy_from_slice(&self.data.j[..3 * n]);
+        if torqued {
+            for i in 0..n {
+                self.jtt[i] = (0..3).map(|r| self.data.j[(r + 3) * n + i] * te[r]).sum();
+            }
+        }
         if held.is_none() {
             let k = Kinematics { p, rot, pdot, w };
-            self.run_law(t, q, qd, &k, &des, [xt, xt_dot, xt_ddot], fe3, phi)?;
+            self.run_law(t, q, qd, &k, &des, [xt, xt_dot, xt_ddot], &rt, fe3, phi)?;
         }
         // The plant (1): M qdd = tau - (C qd + G) - friction - J^T Fe.
         let model = &self.model;
@@ -849,6 +970,9 @@ impl ArmLoop {
                 - self.coulomb[i] * crate::fastmath::tanh(qd[i] * self.inv_vs)
                 - self.disturbance[i]
                 - jtf;
+            if torqued {
+                qdd[i] -= self.jtt[i];
+            }
         }
         if !cholesky(&mut self.mchol, n) {
             return Err(ArmEvalError::InertiaSingular);
@@ -858,7 +982,9 @@ impl ArmLoop {
         ds[2 * n..2 * n + 3].copy_from_slice(yd);
         ds[2 * n + 3..2 * n + 6].copy_from_slice(&ydd);
         ds[2 * n + 6..2 * n + 8].copy_from_slice(&self.out.control.phi_dot);
-        let (e_o, _) = orientation_error(&self.r_d, &Vector3::zeros(), &rot, &w);
+        ds[2 * n + 8..2 * n + 11].copy_from_slice(&rest[11..14]);
+        ds[2 * n + 11..2 * n + 14].copy_from_slice(&yodd);
+        let (e_o, _) = orientation_error(&rt.r, &rt.w, &rot, &w);
         let o = &mut self.out;
         o.x = [p[0], p[1], p[2]];
         o.xd = des[0];
@@ -873,6 +999,15 @@ impl ArmLoop {
         o.xdot = [pdot[0], pdot[1], pdot[2]];
         Ok(())
     }
+}
+
+/// The modified rotational target `Exp(-y_o) R_d` with its angular velocity and acceleration
+/// (world frame), and the torque that drives it, N m.
+struct RotTarget {
+    r: Matrix3<f64>,
+    w: Vector3<f64>,
+    w_dot: Vector3<f64>,
+    torque: [f64; 3],
 }
 
 /// The tool's kinematics at one state: position, rotation, velocity, angular velocity.

@@ -45,7 +45,8 @@ pub struct SerialPose {
     pub rows: [usize; 6],
     /// The tool's rotation `R` in the world frame (row-major).
     pub rotation: [[f64; 3]; 3],
-    /// The desired rotation `R_d` (held at the start's).
+    /// The target rotation `Exp(-y_o) R_d` (`R_d` held at the start's; `y_o` the rotational
+    /// filter's, zero without an external torque, docs/model.md §18.6).
     pub rotation_d: [[f64; 3]; 3],
     /// The tool's angular velocity `w`, rad/s (world frame).
     pub omega: [f64; 3],
@@ -53,12 +54,21 @@ pub struct SerialPose {
     pub e_o: [f64; 3],
     /// Its exact time derivative.
     pub e_o_dot: [f64; 3],
+    /// The angular velocity of the modified target `R~d = Exp(-y_o) R_d`, rad/s (world frame;
+    /// zero without an external torque, docs/model.md §18.6).
+    pub omega_t: [f64; 3],
+    /// Its exact derivative, rad/s^2.
+    pub omega_t_dot: [f64; 3],
+    /// The measured torque on the tool, N m (world frame): the angular part of the force
+    /// feed-forward `J^T Fe`.
+    pub torque: [f64; 3],
 }
 
 impl SerialPose {
     /// The task error `e` (m entries: `X~d - X` on the task's translational rows, `e_o` on the
     /// rotational ones), its derivative `e'`, and the target's `X~d_dot`, `X~d_ddot` on the
-    /// task's rows (zero on the rotational ones: the orientation target is held).
+    /// task's rows (on the rotational ones the modified target's angular velocity and
+    /// acceleration, zero without an external torque).
     #[inline(always)]
     fn task_vectors(&self, obs: &Observation<'_, Serial>) -> [[f64; 6]; 4] {
         let mut v = [[0.0; 6]; 4];
@@ -71,6 +81,8 @@ impl SerialPose {
             } else {
                 v[0][k] = self.e_o[r - 3];
                 v[1][k] = self.e_o_dot[r - 3];
+                v[2][k] = self.omega_t[r - 3];
+                v[3][k] = self.omega_t_dot[r - 3];
             }
         }
         v
@@ -139,8 +151,10 @@ impl Arm for Serial {
     type Pose = SerialPose;
     type Model = SerialModel;
 
-    /// `R`, `R_d` (3 x 3), `omega`, `e_o`, `e_o_dot` (3) and `task_rows` (m: the rows of the
-    /// 6 x n `J` that make the task, 0-2 linear, 3-5 angular).
+    /// `R`, `R_d` (3 x 3; the modified target `Exp(-y_o) R_d`), `omega`, `e_o`, `e_o_dot`,
+    /// `omega_t`, `omega_t_dot` (the target's angular velocity and acceleration), `torque` (3)
+    /// and `task_rows` (m: the rows of the 6 x n `J` that make the task, 0-2 linear, 3-5
+    /// angular).
     fn pose_arrays(p: &SerialPose) -> Vec<(&'static str, (usize, usize), Vec<f64>)> {
         let col_major = |r: &[[f64; 3]; 3]| (0..9).map(|k| r[k % 3][k / 3]).collect();
         vec![
@@ -149,6 +163,9 @@ impl Arm for Serial {
             ("omega", (3, 1), p.omega.to_vec()),
             ("e_o", (3, 1), p.e_o.to_vec()),
             ("e_o_dot", (3, 1), p.e_o_dot.to_vec()),
+            ("omega_t", (3, 1), p.omega_t.to_vec()),
+            ("omega_t_dot", (3, 1), p.omega_t_dot.to_vec()),
+            ("torque", (3, 1), p.torque.to_vec()),
             (
                 "task_rows",
                 (p.m, 1),
@@ -350,6 +367,14 @@ impl Controller<Serial> for SerialRobust {
             ForceMap::Transpose => {
                 for i in 0..n {
                     t.force[i] = (0..3).map(|r| o.j[(r, i)] * o.fe[r]).sum();
+                }
+                // J_w^T of an external torque (none in most runs: their bits stay).
+                let torque = &pose.torque;
+                if torque.iter().any(|v| *v != 0.0) {
+                    for i in 0..n {
+                        let jt: f64 = (0..3).map(|r| o.j[(r + 3, i)] * torque[r]).sum();
+                        t.force[i] += jt;
+                    }
                 }
             }
             ForceMap::Inverse | ForceMap::None => t.force.fill(0.0),
