@@ -759,6 +759,8 @@ impl ArmLoop {
             phi,
             model: &self.estimate,
         };
+        // The workspace holds the kinematics of `q`: the estimate's model reuses them.
+        self.estimate.share_kinematics(data, q);
         let law: &dyn Controller<Serial> = match &self.custom {
             Some(c) => c.as_ref(),
             None => &self.builtin,

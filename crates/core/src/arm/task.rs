@@ -65,8 +65,11 @@ pub fn reference_velocity(
     // positive definite.
     let mut a = [0.0; 36];
     for r in 0..m {
-        for c in 0..m {
-            a[r * m + c] = (0..n).map(|k| j[r * n + k] * j[c * n + k]).sum();
+        // Symmetric: entry (c, r) is the same products summed in the same order, the same bits.
+        for c in 0..=r {
+            let x = (0..n).map(|k| j[r * n + k] * j[c * n + k]).sum();
+            a[r * m + c] = x;
+            a[c * m + r] = x;
         }
     }
     let mut shifted = a;

@@ -82,14 +82,36 @@ impl SerialPose {
 pub struct SerialModel {
     model: Arc<Model>,
     p_hat: Arc<[f64]>,
-    data: Mutex<Data>,
+    data: Mutex<Workspace>,
+}
+
+/// The estimated model's workspace and the `q` its kinematics are of (`None` before the first).
+struct Workspace {
+    data: Data,
+    q: Option<Vec<f64>>,
+}
+
+impl std::ops::Deref for Workspace {
+    type Target = Data;
+    fn deref(&self) -> &Data {
+        &self.data
+    }
+}
+
+impl std::ops::DerefMut for Workspace {
+    fn deref_mut(&mut self) -> &mut Data {
+        &mut self.data
+    }
 }
 
 impl SerialModel {
     /// The model of `model` with the parameters `p_hat` (10 n).
     pub fn new(model: Arc<Model>, p_hat: &[f64]) -> SerialModel {
         SerialModel {
-            data: Mutex::new(Data::new(&model)),
+            data: Mutex::new(Workspace {
+                data: Data::new(&model),
+                q: None,
+            }),
             model,
             p_hat: p_hat.into(),
         }
@@ -105,12 +127,46 @@ impl SerialModel {
         &self.p_hat
     }
 
-    /// The workspace, its kinematics at `q` (`q` has the arm's `n` entries).
-    fn at(&self, q: &[f64]) -> MutexGuard<'_, Data> {
+    /// The workspace, its kinematics at `q` (`q` has the arm's `n` entries): computed again only
+    /// when `q` is not, bit for bit, the last one's (the continuous loop observes the `q` whose
+    /// kinematics the plant has just computed, and asks several times at one `q`).
+    fn at(&self, q: &[f64]) -> MutexGuard<'_, Workspace> {
         let mut d = self.data.lock().unwrap_or_else(|e| e.into_inner());
-        // The length is the arm's by construction of the observation: this cannot fail.
-        let _ = self.model.forward(&mut d, q);
+        let same = d.q.as_ref().is_some_and(|last| {
+            last.len() == q.len() && last.iter().zip(q).all(|(a, b)| a.to_bits() == b.to_bits())
+        });
+        if !same {
+            // The length is the arm's by construction of the observation: this cannot fail.
+            let ok = self.model.forward(&mut d.data, q).is_ok();
+            match (&mut d.q, ok) {
+                (Some(last), true) if last.len() == q.len() => last.copy_from_slice(q),
+                (slot, true) => *slot = Some(q.to_vec()),
+                (slot, false) => *slot = None,
+            }
+        }
         d
+    }
+}
+
+impl SerialModel {
+    /// Takes the kinematics of `q` from `data`, a workspace of the same arm on which
+    /// [`Model::forward`] has just run at `q`, so that a law asking at `q` needs no forward pass
+    /// of its own (the same numbers: the kinematics depend on `q` alone). Nothing is taken when
+    /// `data` is not of this arm's size.
+    pub fn share_kinematics(&self, data: &Data, q: &[f64]) {
+        let n = self.model.n();
+        if data.n() != n || q.len() != n {
+            return;
+        }
+        let mut d = self.data.lock().unwrap_or_else(|e| e.into_inner());
+        d.data.rel.copy_from_slice(&data.rel);
+        d.data.world.copy_from_slice(&data.world);
+        d.data.axis.copy_from_slice(&data.axis);
+        d.data.tool = data.tool;
+        match &mut d.q {
+            Some(last) if last.len() == n => last.copy_from_slice(q),
+            slot => *slot = Some(q.to_vec()),
+        }
     }
 }
 
@@ -330,18 +386,35 @@ impl Controller<Serial> for SerialRobust {
         let p_hat = o.model.p_hat();
         let mut data = o.model.at(q);
         let t = &mut out.terms;
-        // W p^ = M^ qp_ddot + C^ qp_dot + G^ (Property 3), by the Christoffel RNEA with p^.
-        if c.model_feedforward {
-            // The lengths match by construction: the result cannot be an error.
-            let _ = model.christoffel(
+        let lens = [
+            qd.len(),
+            out.qp_dot.len(),
+            out.qp_ddot.len(),
+            t.model.len(),
+            t.u.len(),
+        ];
+        let sized = sc.wts.len() == 10 * n && p_hat.len() == 10 * n;
+        if model.n() != n || !sized || lens.iter().any(|&l| l != n) {
+            return Err(ControlError::Failed(format!(
+                "the observation's vectors ({lens:?}) do not have the arm's {} joints",
+                model.n()
+            )));
+        }
+        let products = c.rho > 0.0 && s_norm > 0.0;
+        // The Christoffel pass's motions along qd, qp_dot and qp_ddot, which W p^ and the
+        // products with W share.
+        if c.model_feedforward || products {
+            model.reference_motions(
                 &mut data,
-                p_hat,
                 qd,
                 out.qp_dot.as_slice(),
                 out.qp_ddot.as_slice(),
                 true,
-                t.model.as_mut_slice(),
             );
+        }
+        // W p^ = M^ qp_ddot + C^ qp_dot + G^ (Property 3), by the Christoffel RNEA with p^.
+        if c.model_feedforward {
+            model.christoffel_forces(&mut data, p_hat, t.model.as_mut_slice());
         } else {
             t.model.fill(0.0);
         }
@@ -365,17 +438,9 @@ impl Controller<Serial> for SerialRobust {
         }
         // (39): u = rho^2 W W^T S_q / (rho |W^T S_q| + eps |S_q| e^(-beta t)).
         t.u.fill(0.0);
-        if c.rho > 0.0 && s_norm > 0.0 {
-            // W^T S_q and W W^T S_q without forming W (regressor_products).
-            let _ = model.regressor_products(
-                &mut data,
-                qd,
-                out.qp_dot.as_slice(),
-                out.qp_ddot.as_slice(),
-                s_q,
-                &mut sc.wts,
-                t.u.as_mut_slice(),
-            );
+        if products {
+            // W^T S_q and W W^T S_q without forming W (Model::regressor_products).
+            model.products_of_motions(&mut data, s_q, &mut sc.wts, t.u.as_mut_slice());
             let den = c.rho * norm(&sc.wts) + c.epsilon * s_norm * o.decay;
             let scale = if den > 0.0 { c.rho * c.rho / den } else { 0.0 };
             t.u.iter_mut().for_each(|x| *x *= scale);

@@ -94,6 +94,8 @@ pub struct Data {
     pub(crate) yb: Vec<[Force; 10]>,
     pub(crate) omega: Vec<Vector3<f64>>,
     pub(crate) vel: Vec<Vector3<f64>>,
+    /// Per body `(v, vr, a)` of [`Model::reference_motions`].
+    pub(crate) motions: Vec<[spatial::Motion; 3]>,
 }
 
 impl Data {
@@ -115,6 +117,7 @@ impl Data {
             yb: vec![[Force::default(); 10]; n],
             omega: vec![Vector3::zeros(); n],
             vel: vec![Vector3::zeros(); n],
+            motions: vec![[spatial::Motion::default(); 3]; n],
         }
     }
 

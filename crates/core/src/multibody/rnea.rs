@@ -30,6 +30,23 @@ impl Model {
         self.check_len("qd_r", qd_r.len())?;
         self.check_len("qdd_r", qdd_r.len())?;
         self.check_len("tau", tau.len())?;
+        self.reference_motions(data, qd, qd_r, qdd_r, gravity);
+        self.christoffel_forces(data, p, tau);
+        Ok(())
+    }
+
+    /// The forward pass of [`Model::christoffel`] into `data`: per body `(v, vr, a)`, the velocity
+    /// along `qd`, along `qd_r` and the symmetric acceleration, which [`Model::christoffel`]'s
+    /// forces and [`Model::regressor_products`]'s columns share. The lengths are the caller's to
+    /// check.
+    pub(crate) fn reference_motions(
+        &self,
+        data: &mut Data,
+        qd: &[f64],
+        qd_r: &[f64],
+        qdd_r: &[f64],
+        gravity: bool,
+    ) {
         let mut v = Motion::default();
         let mut vr = Motion::default();
         let mut a = Motion {
@@ -50,10 +67,19 @@ impl Model {
                 .motion_to_child(&a)
                 .add(&s.scale(qdd_r[i]))
                 .add(&bias.scale(0.5));
+            data.motions[i] = [v, vr, a];
+        }
+    }
+
+    /// The forces and the backward pass of [`Model::christoffel`] with the parameters `p`, from
+    /// the motions of [`Model::reference_motions`], into `tau`.
+    pub(crate) fn christoffel_forces(&self, data: &mut Data, p: &[f64], tau: &mut [f64]) {
+        for i in 0..self.n() {
+            let [v, vr, a] = &data.motions[i];
             let inertia = Inertia::from_params(&p[10 * i..10 * i + 10]);
-            let vp = v.cross_force(&inertia.apply(&vr));
-            let pv = vr.cross_force(&inertia.apply(&v));
-            data.f[i] = inertia.apply(&a).add(&vp.add(&pv).scale(0.5));
+            let vp = v.cross_force(&inertia.apply(vr));
+            let pv = vr.cross_force(&inertia.apply(v));
+            data.f[i] = inertia.apply(a).add(&vp.add(&pv).scale(0.5));
         }
         for i in (0..self.n()).rev() {
             let j = &self.joints[i];
@@ -63,7 +89,6 @@ impl Model {
                 data.f[i - 1] = data.f[i - 1].add(&up);
             }
         }
-        Ok(())
     }
 
     /// Inverse dynamics `M(q) qdd + C(q, qd) qd + G(q)` with the parameters `p` into `tau`, after
