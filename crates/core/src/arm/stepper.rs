@@ -206,109 +206,70 @@ impl ArmStepper {
         r
     }
 
+    /// `steps` RK4 steps: continuous (the law at every stage) or sampled (docs/model.md §13: a
+    /// tick when one is due, then the stages under the hold).
     fn run(&mut self, steps: u64, ext: &ArmExternal, rows: &mut Vec<f64>) -> Result<(), ArmError> {
-        let dt = self.dt;
-        let len = self.s.len();
-        let n = self.lp.model().n();
-        let params = self.lp.params().clone();
-        let fail = |e: ArmEvalError, t: f64, s: &[f64]| eval_error(e, t, s, n, &params);
-        if self.sampled.is_some() {
-            return self.run_sampled(steps, ext, rows);
-        }
-        let [k1, k2, k3, k4] = &mut self.ks;
         for _ in 0..steps {
-            let t = self.k as f64 * dt;
-            let th = (self.k as f64 + 0.5) * dt;
-            let tn = (self.k + 1) as f64 * dt;
-            self.lp
-                .eval(t, &self.s, ext, k1)
-                .map_err(|e| fail(e, t, &self.s))?;
-            if self.k.is_multiple_of(self.every) {
-                record::push_row(rows, t, &self.s, &self.lp);
+            let t = self.time();
+            match self.held(ext).map_err(|e| self.error(e, t))? {
+                None => self.rk4_step(rows, |lp, t, x, k| lp.eval(t, x, ext, k))?,
+                Some(fe_m) => {
+                    self.rk4_step(rows, |lp, t, x, k| lp.eval_held(t, x, ext, fe_m, k))?
+                }
             }
-            for i in 0..len {
-                self.x[i] = self.s[i] + 0.5 * dt * k1[i];
-            }
-            self.lp
-                .eval(th, &self.x, ext, k2)
-                .map_err(|e| fail(e, th, &self.x))?;
-            for i in 0..len {
-                self.x[i] = self.s[i] + 0.5 * dt * k2[i];
-            }
-            self.lp
-                .eval(th, &self.x, ext, k3)
-                .map_err(|e| fail(e, th, &self.x))?;
-            for i in 0..len {
-                self.x[i] = self.s[i] + dt * k3[i];
-            }
-            self.lp
-                .eval(tn, &self.x, ext, k4)
-                .map_err(|e| fail(e, tn, &self.x))?;
-            let h6 = dt / 6.0;
-            for i in 0..len {
-                self.s[i] += h6 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
-            }
-            self.k += 1;
-            check(tn, &self.s, n)?;
         }
         Ok(())
     }
-}
 
-impl ArmStepper {
-    /// The sampled loop (docs/model.md §13): a tick when one is due, then RK4 under the hold.
-    fn run_sampled(
+    /// One classic RK4 step from step `k` (`t = k dt`) with the stage evaluation `eval(loop, t,
+    /// x, dx)`, the sample at `t` appended to `rows` when due (after the first stage, whose
+    /// outputs it records), then the divergence check.
+    fn rk4_step(
         &mut self,
-        steps: u64,
-        ext: &ArmExternal,
         rows: &mut Vec<f64>,
+        mut eval: impl FnMut(&mut ArmLoop, f64, &[f64], &mut [f64]) -> Result<(), ArmEvalError>,
     ) -> Result<(), ArmError> {
         let dt = self.dt;
         let len = self.s.len();
         let n = self.lp.model().n();
-        let params = self.lp.params().clone();
-        let fail = |e: ArmEvalError, t: f64, s: &[f64]| eval_error(e, t, s, n, &params);
-        for _ in 0..steps {
-            let t = self.k as f64 * dt;
-            let th = (self.k as f64 + 0.5) * dt;
-            let tn = (self.k + 1) as f64 * dt;
-            let fe_m = self
-                .held(ext)
-                .map_err(|e| fail(e, t, &self.s))?
-                .unwrap_or([0.0; 3]);
-            let [k1, k2, k3, k4] = &mut self.ks;
-            self.lp
-                .eval_held(t, &self.s, ext, fe_m, k1)
-                .map_err(|e| fail(e, t, &self.s))?;
-            if self.k.is_multiple_of(self.every) {
-                record::push_row(rows, t, &self.s, &self.lp);
-            }
-            for i in 0..len {
-                self.x[i] = self.s[i] + 0.5 * dt * k1[i];
-            }
-            self.lp
-                .eval_held(th, &self.x, ext, fe_m, k2)
-                .map_err(|e| fail(e, th, &self.x))?;
-            for i in 0..len {
-                self.x[i] = self.s[i] + 0.5 * dt * k2[i];
-            }
-            self.lp
-                .eval_held(th, &self.x, ext, fe_m, k3)
-                .map_err(|e| fail(e, th, &self.x))?;
-            for i in 0..len {
-                self.x[i] = self.s[i] + dt * k3[i];
-            }
-            self.lp
-                .eval_held(tn, &self.x, ext, fe_m, k4)
-                .map_err(|e| fail(e, tn, &self.x))?;
-            let h6 = dt / 6.0;
-            for i in 0..len {
-                self.s[i] += h6 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
-            }
-            self.k += 1;
-            check(tn, &self.s, n)?;
+        let t = self.k as f64 * dt;
+        let th = (self.k as f64 + 0.5) * dt;
+        let tn = (self.k + 1) as f64 * dt;
+        let ArmStepper {
+            lp,
+            s,
+            x,
+            ks,
+            k,
+            every,
+            ..
+        } = self;
+        let [k1, k2, k3, k4] = ks;
+        let fail = |e: ArmEvalError, t: f64, st: &[f64], lp: &ArmLoop| {
+            eval_error(e, t, st, n, lp.params())
+        };
+        eval(lp, t, s, k1).map_err(|e| fail(e, t, s, lp))?;
+        if k.is_multiple_of(*every) {
+            record::push_row(rows, t, s, lp);
         }
-        Ok(())
+        for i in 0..len {
+            x[i] = s[i] + 0.5 * dt * k1[i];
+        }
+        eval(lp, th, x, k2).map_err(|e| fail(e, th, x, lp))?;
+        for i in 0..len {
+            x[i] = s[i] + 0.5 * dt * k2[i];
+        }
+        eval(lp, th, x, k3).map_err(|e| fail(e, th, x, lp))?;
+        for i in 0..len {
+            x[i] = s[i] + dt * k3[i];
+        }
+        eval(lp, tn, x, k4).map_err(|e| fail(e, tn, x, lp))?;
+        let h6 = dt / 6.0;
+        for i in 0..len {
+            s[i] += h6 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
+        }
+        *k += 1;
+        check(tn, s, n)
     }
 }
 
