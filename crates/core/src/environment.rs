@@ -87,3 +87,31 @@ impl ExternalForce for External {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The hand's spring and damper, per axis, with numbers worked by hand (docs/model.md §14):
+    /// the arm exerts `k (X - anchor) + b Xdot` on the hand, so a hand at +x of the end
+    /// effector (the pull towards +x) gives a negative `Fe1`, and a velocity towards the hand
+    /// lessens it.
+    #[test]
+    fn the_hand_spring_is_the_force_the_arm_exerts_per_axis() {
+        let hand = External::Spring {
+            anchor: [0.5, -0.25],
+            stiffness: 200.0,
+            damping: 4.0,
+        };
+        let x = Vector2::new(0.375, 0.0);
+        let xdot = Vector2::new(0.5, -2.0);
+        let f = hand.force(&x, &xdot).unwrap_or_else(Vector2::zeros);
+        // x: 200 (0.375 - 0.5) + 4 (0.5) = -25 + 2 = -23; y: 200 (0 + 0.25) + 4 (-2) = 50 - 8 = 42.
+        assert_eq!(f, Vector2::new(-23.0, 42.0));
+        assert_eq!(External::None.force(&x, &xdot), None);
+        assert_eq!(
+            External::Force([3.0, -1.5]).force(&x, &xdot),
+            Some(Vector2::new(3.0, -1.5))
+        );
+    }
+}
