@@ -357,6 +357,70 @@ test('hands-on with the Panda: run, pull and release; a stiffer Kd yields less, 
   }
 });
 
+/** The live arm plots (crates/web/src/robot/plots.rs ArmPlot::LIVE), as `canvas[data-live="arm-NAME"]`. */
+const LIVE_ARM_PLOTS = ['arm-x', 'arm-y', 'arm-z', 'arm-force', 'arm-torques'];
+
+/** Where the labelled line `label` of live plot `name` ended when it was last drawn: [t, y]. */
+const lineEnd = (h, name, label) => (h.plots[name] || []).find((l) => l.label === label)?.last;
+
+test('hands-on with the Panda scrolls its plots: they end at the tool, the pull shows on y', { timeout: 4 * T_RUN }, async () => {
+  const { page, context, log } = await openPage(browser, '?robot.model=panda&scenario=panda-free', { viewport: { width: 1600, height: 1000 } });
+  try {
+    await armSettled(page);
+    await page.click('#view-front');
+    await openArmHandsOn(page, 'panda');
+    // At 1600 px the plots fill the right half beside the live arm, on the first screen.
+    const arm = await page.locator('canvas[data-live="arm"]').boundingBox();
+    const x = await page.locator('canvas[data-live="arm-x"]').boundingBox();
+    assert.ok(x && x.x >= arm.x + arm.width && x.y < 1000 && x.y + x.height <= 1000, `the x plot beside the arm: ${JSON.stringify({ arm, x })}`);
+    await page.waitForFunction((names) => names.every((n) => window.__impedanceLab.handsOn.plots[n]), LIVE_ARM_PLOTS, { timeout: T_RUN });
+    for (const name of LIVE_ARM_PLOTS) {
+      await page.locator(`canvas[data-live="${name}"]`).scrollIntoViewIfNeeded();
+      assert.ok(await drawn(page, `canvas[data-live="${name}"]`), `live plot ${name} is drawn`);
+    }
+    await page.locator('canvas[data-live="arm"]').scrollIntoViewIfNeeded();
+    const rest = await live(page);
+    const restY = lineEnd(rest, 'arm-y', 'X (y)');
+    assert.ok(Math.abs(restY[1] - rest.tool[1] * 1e3) < 0.5, `at rest the y plot ends at the tool: ${restY} against ${rest.tool[1] * 1e3} mm`);
+    // Pull 80 px to the right (the world's y from the front): the y plot's line follows the tool.
+    const p = await pullTool(page, 80, 1.5);
+    const pulled = await live(page);
+    const dTool = (pulled.tool[1] - p.restTool[1]) * 1e3;
+    const dPlot = lineEnd(pulled, 'arm-y', 'X (y)')[1] - restY[1];
+    assert.ok(Math.abs(dTool) > 20, `the tool moved along y: ${dTool} mm`);
+    assert.ok(Math.sign(dPlot) === Math.sign(dTool) && Math.abs(dPlot - dTool) < 0.15 * Math.abs(dTool), `the y plot moved ${dPlot.toFixed(1)} mm with the tool's ${dTool.toFixed(1)} mm`);
+    assert.ok(Math.abs(lineEnd(pulled, 'arm-force', '|Fe|')[1]) > 5, 'the pull shows in |Fe|');
+    // Paused: every plot catches up once with the newest sample, and ends exactly at it.
+    await page.mouse.up();
+    await page.click('#live-pause');
+    await page.waitForFunction(() => window.__impedanceLab.handsOn.running === false, null, { timeout: T_RUN });
+    const f0 = (await live(page)).frames;
+    await page.waitForFunction((n) => window.__impedanceLab.handsOn.frames > n + 8, f0, { timeout: T_RUN });
+    const h = await live(page);
+    const ends = ['x', 'y', 'z'].map((a) => lineEnd(h, `arm-${a}`, `X (${a})`));
+    ends.forEach((e, k) => {
+      assert.ok(Math.abs(e[1] - h.tool[k] * 1e3) < 1e-9, `plot ${'xyz'[k]} ends at ${e[1]} mm, the tool is at ${h.tool[k] * 1e3} mm`);
+      assert.equal(e[0], ends[0][0], 'every plot ends at the same sample');
+    });
+    assert.ok(Math.abs(h.t - ends[0][0]) < 0.002, `the plots end at the loop's time ${h.t}: ${ends[0][0]}`);
+    const fe = lineEnd(h, 'arm-force', '|Fe|')[1];
+    assert.ok(Math.abs(fe - Math.hypot(...h.fe)) < 1e-9 * Math.max(1, fe), `|Fe| ends at ${fe}, the force is ${h.fe}`);
+    assert.deepEqual(
+      (h.plots['arm-torques'] || []).map((l) => l.label).filter((l) => l.startsWith('τ')),
+      ['τ1', 'τ2', 'τ3', 'τ4', 'τ5', 'τ6', 'τ7'],
+      "the Panda's seven torques",
+    );
+    assert.ok(h.plots['arm-torques'].some((l) => l.label === 'effort limits'), 'against the effort limits');
+    // The x plot's span is the last 5 s, as the planar arm's.
+    assert.ok(ends[0][0] > 3, `the loop ran: ${ends[0][0]} s`);
+    await shot(page, 'panda-handson-plots-1600x1000');
+    assert.deepEqual(log.pageErrors, [], 'no page error');
+    assert.deepEqual(log.consoleErrors, [], 'no console error');
+  } finally {
+    await context.close();
+  }
+});
+
 for (const [w, h] of [[1600, 1000], [1280, 720], [1024, 768], [390, 844]]) {
   test(`hands-on with the Panda at ${w}x${h}: nothing overflows, the pull is on screen`, { timeout: 2 * T_RUN }, async () => {
     const { page, context } = await openPage(browser, '?robot.model=panda&scenario=panda-table', { viewport: { width: w, height: h } });
@@ -372,6 +436,10 @@ for (const [w, h] of [[1600, 1000], [1280, 720], [1024, 768], [390, 844]]) {
       assert.ok(over <= 0, `the page is ${over} px wider than the window`);
       await page.locator('canvas[data-live="arm"]').scrollIntoViewIfNeeded();
       assert.ok(await drawn(page, 'canvas[data-live="arm"]'), 'the live view is drawn');
+      await page.waitForFunction(() => window.__impedanceLab.handsOn.plots['arm-x'], null, { timeout: T_RUN });
+      await page.locator('canvas[data-live="arm-x"]').scrollIntoViewIfNeeded();
+      assert.ok(await drawn(page, 'canvas[data-live="arm-x"]'), 'the live x plot is drawn');
+      await page.locator('canvas[data-live="arm"]').scrollIntoViewIfNeeded();
       assert.doesNotMatch(await page.locator('#lede').textContent(), /two-link/, 'the header names the URDF arm');
       await shot(page, `panda-handson-${w}x${h}`);
       // The frames' work (simulation and drawing) after the first five: a report, never a failure.

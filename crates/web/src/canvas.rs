@@ -25,6 +25,8 @@ pub enum CanvasId {
     Arm3d,
     /// A URDF arm's plot (`canvas[data-arm-plot]`).
     ArmPlot(ArmPlot),
+    /// A URDF arm's scrolling plot of the hands-on mode (`canvas[data-live="arm-NAME"]`).
+    LiveArmPlot(ArmPlot),
 }
 
 impl CanvasId {
@@ -42,6 +44,7 @@ impl CanvasId {
                 CanvasId::Arm3d,
             ])
             .chain(ArmPlot::ALL.into_iter().map(CanvasId::ArmPlot))
+            .chain(ArmPlot::LIVE.into_iter().map(CanvasId::LiveArmPlot))
     }
 }
 

@@ -27,10 +27,11 @@ use crate::plot::arm::{self, ArmView};
 use crate::plot::{draw, spec, PlotKind};
 use crate::robot::draw::{self as draw3d, HandMark};
 use crate::robot::handson::{ArmDriver, ArmHand};
+use crate::robot::plots::ArmPlot;
 use crate::robot::setup::ArmSetup;
 use crate::robot::view3d::{Projection, P3};
 use crate::state::{Lab, LiveStatus, PageMode};
-use crate::telemetry;
+use crate::telemetry::{self, LineEnd};
 
 /// How close to the end effector a press grabs it, CSS px.
 const GRAB_PX: f64 = 44.0;
@@ -48,6 +49,50 @@ struct Grab {
     pointer: i32,
     anchor: P3,
     through: P3,
+}
+
+/// A scrolling plot of the hands-on mode: the planar arm's, or a URDF arm's.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum LiveChart {
+    /// The planar arm's ([`PlotKind::LIVE`]).
+    Planar(PlotKind),
+    /// A URDF arm's ([`ArmPlot::LIVE`]).
+    Arm(ArmPlot),
+}
+
+impl LiveChart {
+    /// The scrolling plots of the arm on the page, in the order they are drawn in turn.
+    pub fn all(arm: bool) -> Vec<LiveChart> {
+        if arm {
+            ArmPlot::LIVE.into_iter().map(LiveChart::Arm).collect()
+        } else {
+            PlotKind::LIVE.into_iter().map(LiveChart::Planar).collect()
+        }
+    }
+
+    /// Its canvas.
+    pub fn canvas(self) -> CanvasId {
+        match self {
+            LiveChart::Planar(k) => CanvasId::Live(k),
+            LiveChart::Arm(k) => CanvasId::LiveArmPlot(k),
+        }
+    }
+
+    /// Its name, as in `canvas[data-live="NAME"]` (a URDF arm's `arm-x`, `arm-torques`, ...).
+    pub fn name(self) -> String {
+        match self {
+            LiveChart::Planar(k) => k.name().to_string(),
+            LiveChart::Arm(k) => format!("arm-{}", k.name()),
+        }
+    }
+}
+
+/// The next plot to draw of `drawn` (each with the loop time of the samples it last showed):
+/// the first in turn from `next` that does not show the newest samples at `now` yet, so that
+/// the plots take turns while the loop runs and catch up once when it stops.
+fn next_stale(drawn: &[(LiveChart, f64)], next: usize, now: f64) -> Option<usize> {
+    let n = drawn.len();
+    (0..n).map(|k| (next + k) % n).find(|&i| drawn[i].1 != now)
 }
 
 /// A scripted pull: the anchor `dx` to the right of the rest position until `until` (sim s).
@@ -75,6 +120,11 @@ struct Inner {
     /// The time of the last frame, ms; `None` when the loop is not running.
     last: Option<f64>,
     frames: u64,
+    /// The scrolling plots of the arm on the page, with the loop time each last showed.
+    charts: Vec<(LiveChart, f64)>,
+    /// Where each scrolling plot's lines ended when it was last drawn (the contract's
+    /// `handsOn.plots`).
+    ends: Vec<(String, Vec<LineEnd>)>,
     next_chart: usize,
     last_status: f64,
     last_fit: f64,
@@ -117,6 +167,8 @@ impl Live {
                 view: None,
                 last: None,
                 frames: 0,
+                charts: Vec::new(),
+                ends: Vec::new(),
                 next_chart: 0,
                 last_status: 0.0,
                 last_fit: 0.0,
@@ -310,7 +362,9 @@ impl Live {
                 i.last = Some(start);
                 i.frames += 1;
                 if let Some(setup) = &setup {
-                    return Self::arm_step(i, setup, wall);
+                    let (hand, t) = Self::arm_step(i, setup, wall)?;
+                    let chart = Self::next_chart(i, true, t);
+                    return Some((hand, t, chart));
                 }
                 i.arm = None;
                 let hand = Self::hand(i, i.driver.as_ref()?.time());
@@ -322,16 +376,13 @@ impl Live {
                     let p = self.lab.params.get_untracked();
                     d.set_params(&p);
                 }
-                let f = d.frame(wall, planar);
+                d.frame(wall, planar);
                 let t = d.time();
                 if i.demo.is_some_and(|demo| t >= demo.until) {
                     i.demo = None;
                 }
-                let chart = (f.samples > 0).then(|| {
-                    let k = PlotKind::LIVE[i.next_chart % PlotKind::LIVE.len()];
-                    i.next_chart += 1;
-                    k
-                });
+                let now = d.ring.last().map_or(0.0, |s| s.t);
+                let chart = Self::next_chart(i, false, now);
                 Some((hand, t, chart))
             })
             .flatten()
@@ -343,8 +394,14 @@ impl Live {
         } else {
             self.draw_arm(hand);
         }
-        if let Some(k) = chart {
-            self.draw_chart(k);
+        if let Some((k, now)) = chart {
+            if self.draw_chart(k) {
+                self.inner.update_value(|i| {
+                    if let Some(c) = i.charts.iter_mut().find(|c| c.0 == k) {
+                        c.1 = now;
+                    }
+                });
+            }
         }
         let work = now_ms() - start;
         self.inner.update_value(|i| keep_last(&mut i.work_ms, work));
@@ -355,13 +412,23 @@ impl Live {
         self.frames.request(Cause::HandsOn);
     }
 
+    /// The scrolling plot this frame draws (at most one), with the time of the newest sample it
+    /// will show: the next in turn that does not show it yet (the plots of the arm on the page).
+    fn next_chart(i: &mut Inner, arm: bool, now: f64) -> Option<(LiveChart, f64)> {
+        let all = LiveChart::all(arm);
+        if i.charts.len() != all.len() || i.charts.iter().zip(&all).any(|(c, k)| c.0 != *k) {
+            i.charts = all.into_iter().map(|k| (k, f64::NAN)).collect();
+            i.ends.clear();
+            i.next_chart = 0;
+        }
+        let at = next_stale(&i.charts, i.next_chart, now)?;
+        i.next_chart = at + 1;
+        Some((i.charts[at].0, now))
+    }
+
     /// A URDF arm's frame: its loop follows the setup in force (the sliders act at once; a new
     /// arm or scenario starts again) and advances `wall` seconds with the hand.
-    fn arm_step(
-        i: &mut Inner,
-        setup: &ArmSetup,
-        wall: f64,
-    ) -> Option<(Option<P3>, f64, Option<PlotKind>)> {
+    fn arm_step(i: &mut Inner, setup: &ArmSetup, wall: f64) -> Option<(Option<P3>, f64)> {
         match i.arm.as_mut() {
             Some(a) => a.set_setup(setup),
             None => i.arm = Some(ArmDriver::new(setup, Hold::Fixed)),
@@ -374,7 +441,7 @@ impl Live {
         if i.demo.is_some_and(|demo| t >= demo.until) {
             i.demo = None;
         }
-        Some((hand, t, None))
+        Some((hand, t))
     }
 
     /// Updates the controls' status (and the fitted impedance when `fit`).
@@ -473,6 +540,11 @@ impl Live {
                 tool,
                 tool_px: px,
                 robot: &robot,
+                plots: i
+                    .ends
+                    .iter()
+                    .map(|(n, e)| (n.as_str(), e.as_slice()))
+                    .collect(),
                 grabbed: hand.is_some(),
                 error,
                 frames: i.frames,
@@ -571,30 +643,58 @@ impl Live {
         });
     }
 
-    /// Draws one scrolling plot.
-    fn draw_chart(self, kind: PlotKind) {
-        let Some(c) = self.canvases.get(CanvasId::Live(kind)) else {
-            return;
+    /// Draws one scrolling plot (the planar arm's from its ring, a URDF arm's from its loop's
+    /// window) and keeps where its lines end; whether it was drawn.
+    fn draw_chart(self, kind: LiveChart) -> bool {
+        let Some(c) = self.canvases.get(kind.canvas()) else {
+            return false;
         };
         let dpr = device_pixel_ratio();
-        fit(&c, None, dpr);
-        let view = self.lab.views.with_untracked(|v| v.of(kind));
-        let chart = self.inner.with_value(|i| {
-            let d = i.driver.as_ref()?;
-            Some(spec::live_chart(
-                kind,
-                &d.ring,
-                &d.live(),
-                WINDOW_S,
-                view,
-                (c.width() as usize).max(50),
-            ))
-        });
-        if let Some(chart) = chart {
-            if let Err(e) = draw::chart(c, &chart, Style::screen(dpr * self.lab.zoom())) {
-                web_sys::console::warn_1(&format!("live plot {}: {e}", kind.name()).into());
-            }
+        let (w, _) = fit(&c, None, dpr);
+        if w <= 0.0 {
+            return false;
         }
+        let columns = (c.width() as usize).max(50);
+        let chart = self.inner.with_value(|i| match kind {
+            LiveChart::Planar(k) => {
+                let d = i.driver.as_ref()?;
+                let view = self.lab.views.with_untracked(|v| v.of(k));
+                Some(spec::live_chart(
+                    k,
+                    &d.ring,
+                    &d.live(),
+                    WINDOW_S,
+                    view,
+                    columns,
+                ))
+            }
+            LiveChart::Arm(k) => Some(k.live_chart(i.arm.as_ref()?.window()?, WINDOW_S, columns)),
+        });
+        let Some(chart) = chart else {
+            return false;
+        };
+        let ends: Vec<LineEnd> = chart
+            .lines
+            .iter()
+            .filter(|l| !l.label.is_empty())
+            .filter_map(|l| {
+                l.points.last().map(|p| LineEnd {
+                    label: l.label.clone(),
+                    last: [p.0, p.1],
+                })
+            })
+            .collect();
+        let name = kind.name();
+        if let Err(e) = draw::chart(c, &chart, Style::screen(dpr * self.lab.zoom())) {
+            web_sys::console::warn_1(&format!("live plot {name}: {e}").into());
+            return false;
+        }
+        self.inner
+            .update_value(|i| match i.ends.iter_mut().find(|e| e.0 == name) {
+                Some(e) => e.1 = ends,
+                None => i.ends.push((name, ends)),
+            });
+        true
     }
 
     /// Draws a URDF arm's live 3-D view on the arm canvas (the camera of the run's view) and
@@ -668,5 +768,44 @@ fn keep_last(v: &mut Vec<f64>, x: f64) {
     v.push(x);
     if v.len() > 600 {
         v.drain(..100);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_plots_take_turns_while_running_and_catch_up_once_when_stopped() {
+        let mut drawn: Vec<(LiveChart, f64)> = LiveChart::all(true)
+            .into_iter()
+            .map(|k| (k, f64::NAN))
+            .collect();
+        let n = drawn.len();
+        assert_eq!(n, ArmPlot::LIVE.len());
+        // Running: every frame has newer samples, the plots go round one a frame.
+        let mut order = Vec::new();
+        let mut next = 0;
+        for f in 0..2 * n {
+            let now = f as f64 * 0.016;
+            let i = next_stale(&drawn, next, now).unwrap();
+            drawn[i].1 = now;
+            next = i + 1;
+            order.push(i);
+        }
+        assert_eq!(order, (0..2 * n).map(|f| f % n).collect::<Vec<_>>());
+        // Stopped at `now`: each plot not showing it yet is drawn once more, then none.
+        let now = 1.0;
+        drawn[2].1 = now;
+        let mut caught = Vec::new();
+        while let Some(i) = next_stale(&drawn, next, now) {
+            drawn[i].1 = now;
+            next = i + 1;
+            caught.push(i);
+            assert!(caught.len() <= n, "{caught:?}");
+        }
+        caught.sort_unstable();
+        assert_eq!(caught, (0..n).filter(|&i| i != 2).collect::<Vec<_>>());
+        assert_eq!(next_stale(&[], 0, now), None);
     }
 }

@@ -386,6 +386,15 @@ pub fn lesson(at: Option<LessonStep<'_>>) {
     }
 }
 
+/// Where a line of a scrolling plot ended when it was last drawn (`handsOn.plots`).
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct LineEnd {
+    /// The line's legend label.
+    pub label: String,
+    /// Its last point: t (s) and y in the plot's unit (a URDF arm's positions in mm).
+    pub last: [f64; 2],
+}
+
 /// What the hands-on loop publishes every frame (`handsOn`).
 #[derive(Serialize)]
 #[serde(rename_all = "camelCase")]
@@ -411,6 +420,9 @@ pub struct HandsOn<'a> {
     pub tool_px: [f64; 2],
     /// The arm: `planar`, or the URDF arm's `robot.model`.
     pub robot: &'a str,
+    /// The scrolling plots drawn so far, by canvas name (`canvas[data-live="NAME"]`): where each
+    /// labelled line ended when the plot was last drawn.
+    pub plots: BTreeMap<&'a str, &'a [LineEnd]>,
     /// A hand pulls.
     pub grabbed: bool,
     /// The error that stopped the loop.

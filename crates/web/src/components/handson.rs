@@ -1,7 +1,9 @@
 //! The hands-on mode's pane: the arm canvas to grab and pull (pointer or touch; a URDF arm's in
 //! 3-D, orbited by dragging the background and zoomed by the wheel), its toolbar (pause, reset,
 //! speed, the held point or the scenario's trajectory, the hand's spring, a demonstration pull)
-//! and, for the planar arm, the plots scrolling over the last seconds.
+//! and the plots scrolling over the last seconds: the planar arm's, or a URDF arm's (the tool
+//! against its targets on each axis, the force, the joint torques against their limits), all
+//! drawn by the one loop, [`crate::live`], one plot a frame in turn.
 
 use leptos::prelude::*;
 
@@ -11,6 +13,7 @@ use crate::handson::{Hold, HAND_STIFFNESS, SPEEDS};
 use crate::live::use_live;
 use crate::plot::PlotKind;
 use crate::render::{use_render, Reason, Target};
+use crate::robot::plots::ArmPlot;
 use crate::state::use_lab;
 
 /// The arm card of the hands-on mode.
@@ -107,6 +110,40 @@ fn LiveCard(kind: PlotKind) -> impl IntoView {
             <div class="plot-foot"><p class="hint">{cited(kind.live_hint())}</p><div class="tools">{chooser}</div></div>
         </section>
     }
+}
+
+/// A URDF arm's scrolling plot of the hands-on mode.
+#[component]
+fn LiveArmPlotCard(kind: ArmPlot) -> impl IntoView {
+    let lab = use_lab();
+    let canvas = use_canvases().node_ref(CanvasId::LiveArmPlot(kind));
+    let name = format!("live-arm-{}", kind.name());
+    let card = name.clone();
+    view! {
+        <section class="card plot-card live-arm-plot" data-card=name class:highlight=move || lab.looking(&card)>
+            <canvas data-live=format!("arm-{}", kind.name()) node_ref=canvas
+                aria-label=format!("live plot: {}, the last 5 s", kind.title())></canvas>
+            <div class="plot-foot"><p class="hint">{cited(live_arm_hint(kind))}</p></div>
+        </section>
+    }
+}
+
+/// The text under a URDF arm's scrolling plot.
+fn live_arm_hint(kind: ArmPlot) -> &'static str {
+    match kind {
+        ArmPlot::Force => "Fe is the force the arm exerts on your hand (docs/model.md §14): it points back along your pull.",
+        ArmPlot::Torques => "The joints' torques against their effort limits (dashed): a hard pull on a stiff Kd nears them.",
+        _ => "The last 5 s: the tool X follows X~d = Xd − y, and the filter (14) moves X~d as you pull (docs/model.md §18).",
+    }
+}
+
+/// The hands-on pane's scrolling plots of a URDF arm (the page mounts them while one is on it).
+#[component]
+pub fn HandsOnArmPlots() -> impl IntoView {
+    ArmPlot::LIVE
+        .into_iter()
+        .map(|k| view! { <LiveArmPlotCard kind=k/> })
+        .collect_view()
 }
 
 /// The hands-on pane's arm, for every arm (the planar arm in 2-D, a URDF arm in 3-D).

@@ -61,6 +61,7 @@ pub fn App() -> impl IntoView {
                     <div class="urdf-only runs-only" hidden=hands_on>{move || lab.arm.on().then(|| view! { <robot::ArmPane/> })}</div>
                     <div class="live-only" hidden=move || !hands_on()>
                         <handson::HandsOnArm/>
+                        <div class="urdf-only">{move || lab.arm.on().then(|| view! { <handson::HandsOnArmPlots/> })}</div>
                     </div>
                     <div class="planar-only">
                     <div class="runs-only" hidden=hands_on>

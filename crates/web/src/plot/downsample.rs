@@ -1,9 +1,11 @@
 //! Downsampling a series to a plot's width without losing its peaks: per pixel column, keep the
-//! minimum and the maximum sample (in the order they occur), so a spike one sample wide survives.
+//! minimum and the maximum sample (in the order they occur), so a spike one sample wide survives,
+//! and the last sample, so a scrolling plot ends where the loop is now.
 
 /// Reduces `(xs[i], ys[i])` to at most two points per column of `columns` equal columns spanning
 /// `[x0, x1]`. Each kept point is an original sample (peaks keep their exact position and value).
-/// Non-finite samples are skipped. Short series (at most two points per column) are returned whole.
+/// Non-finite samples are skipped. Short series (at most two points per column) are returned whole;
+/// a longer one ends with its last finite sample.
 pub fn min_max(xs: &[f64], ys: &[f64], x0: f64, x1: f64, columns: usize) -> Vec<(f64, f64)> {
     let n = xs.len().min(ys.len());
     min_max_by(n, |i| xs[i], |i| ys[i], x0, x1, columns)
@@ -62,6 +64,14 @@ pub fn min_max_by(
     let current = cur.map(|(c, lo, hi, _, _)| (c, lo, hi));
     if let Some((_, lo, hi)) = current {
         flush(&mut out, lo, hi);
+        // The last column's extremes may come before its last sample: end where the data ends.
+        if let Some(last) = (0..n)
+            .rev()
+            .find(|&i| finite(i))
+            .filter(|&i| i > lo.max(hi))
+        {
+            out.push((x(last), y(last)));
+        }
     }
     out
 }
@@ -99,6 +109,18 @@ mod tests {
         assert!(out.windows(2).all(|w| w[0].0 < w[1].0));
         let max = ys.iter().cloned().fold(f64::MIN, f64::max);
         assert!(out.iter().any(|&(_, y)| y == max));
+    }
+
+    #[test]
+    fn ends_with_the_last_sample() {
+        let n = 5000;
+        let xs: Vec<f64> = (0..n).map(|i| i as f64).collect();
+        // A rise then a fall within the last column: its extremes come before its last sample.
+        let ys: Vec<f64> = (0..n).map(|i| -(((i as f64) - 4990.0).abs())).collect();
+        let out = min_max(&xs, &ys, 0.0, n as f64, 100);
+        assert_eq!(out.last(), Some(&(4999.0, -9.0)));
+        assert!(out.windows(2).all(|w| w[0].0 < w[1].0));
+        assert!(out.len() <= 2 * 100 + 1);
     }
 
     #[test]

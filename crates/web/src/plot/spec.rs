@@ -44,7 +44,7 @@ fn series<'a>(
 
 /// The first index in `0..n` for which `pred` is false (`pred` true then false along the
 /// indices).
-fn partition(n: usize, pred: impl Fn(usize) -> bool) -> usize {
+pub(crate) fn partition(n: usize, pred: impl Fn(usize) -> bool) -> usize {
     let (mut lo, mut hi) = (0, n);
     while lo < hi {
         let mid = lo + (hi - lo) / 2;
@@ -119,6 +119,13 @@ fn over_time(
     }
 }
 
+/// The time span every scrolling plot of the hands-on mode shows, s: the last `window` seconds up
+/// to the newest sample at `now`, and `[0, window]` until the loop has run that long (the
+/// planar arm's plots and a URDF arm's, [`crate::robot::plots::ArmPlot::live_chart`]).
+pub fn live_span(now: f64, window: f64) -> (f64, f64) {
+    ((now - window).max(0.0), now.max(window))
+}
+
 /// The hands-on mode's scrolling chart of `kind`: the last `window` seconds of `ring` (up to
 /// its newest sample), with the levels of the live parameters `p`.
 pub fn live_chart(
@@ -129,8 +136,7 @@ pub fn live_chart(
     view: View,
     columns: usize,
 ) -> Chart {
-    let now = ring.last().map_or(0.0, |s| s.t);
-    let span = ((now - window).max(0.0), now.max(window));
+    let span = live_span(ring.last().map_or(0.0, |s| s.t), window);
     let scale = match view {
         View::SymLog(c) => Scale::SymLog(c),
         _ => kind.axis(),

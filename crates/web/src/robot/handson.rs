@@ -14,13 +14,16 @@
 use impedance_core::arm::{ArmExternal, ArmParams, ArmRun, ArmStepper, UrdfSource};
 use impedance_core::multibody::Data;
 
-use crate::handson::{frame_steps, Hold};
+use crate::handson::{frame_steps, Hold, WINDOW_S};
 
 use super::setup::{ArmSetup, Robot};
 use super::view3d::{Scene, P3};
 
-/// How many seconds of samples the live loop keeps (the tool's path in the view).
+/// How many seconds of the tool's path the live view draws.
 pub const PATH_S: f64 = 2.0;
+/// How many seconds of samples the live loop keeps at least: the path, and the window its
+/// scrolling plots show ([`WINDOW_S`], as the planar arm's).
+pub const KEEP_S: f64 = if PATH_S > WINDOW_S { PATH_S } else { WINDOW_S };
 
 /// The parameters the live loop of `p` runs: with [`Hold::Fixed`] the trajectory's amplitude is
 /// zero (the target holds still at the scenario's start, or its centre when one is set).
@@ -59,7 +62,8 @@ pub struct ArmDriver {
     setup: ArmSetup,
     hold: Hold,
     stepper: Option<ArmStepper>,
-    /// The samples of the last [`PATH_S`] seconds or more, as a run of the loop's columns.
+    /// The samples of the last [`KEEP_S`] seconds or more, as a run of the loop's columns (the
+    /// one window of the view's path, the scrolling plots and the contract).
     window: Option<ArmRun>,
     /// Rows kept after a trim.
     keep: usize,
@@ -118,7 +122,7 @@ impl ArmDriver {
         match started {
             Ok((st, rows)) => {
                 let every = live.sim.dt * f64::from(live.sim.record_every);
-                self.keep = (PATH_S / every.max(1e-6)).ceil() as usize + 2;
+                self.keep = (KEEP_S / every.max(1e-6)).ceil() as usize + 2;
                 self.data = Some(Data::new(st.closed_loop().model()));
                 self.window = Some(ArmRun::new(st.closed_loop(), rows));
                 self.stepper = Some(st);
@@ -237,7 +241,15 @@ impl ArmDriver {
             self.window.as_ref()?,
             self.data.as_mut()?,
         );
-        Scene::of_run(w, st.closed_loop().model(), data, usize::MAX)
+        // The path of the last PATH_S seconds (the rows' times increase).
+        let from = match (w.col("t"), w.len()) {
+            (Some(c), n) if n > 0 => {
+                let since = w.row(n - 1)[c] - PATH_S;
+                crate::plot::spec::partition(n, |i| w.row(i)[c] < since)
+            }
+            _ => 0,
+        };
+        Scene::of_rows(w, st.closed_loop().model(), data, usize::MAX, from)
     }
 
     /// The live scene: the arm at the newest sample, the path of the last seconds, the targets,
@@ -360,5 +372,75 @@ mod tests {
             "the tool is drawn where it is"
         );
         assert!(s.path.len() > 10);
+    }
+
+    #[test]
+    fn the_scrolling_plots_end_where_the_tool_is_and_the_path_is_the_last_seconds() {
+        use crate::robot::plots::ArmPlot;
+        let mut d = ArmDriver::new(&panda(Vec::new()), Hold::Fixed);
+        run(&mut d, 0.5, None);
+        let rest = d.tool().unwrap();
+        run(&mut d, 6.5, Some(hand([rest[0], rest[1] + 0.05, rest[2]])));
+        let tool = d.tool().unwrap();
+        let s = d.scene().unwrap();
+        let w = d.window().unwrap();
+        let t = w.series("t");
+        // The newest sample's time (the loop's own may be a step further).
+        let now = t[t.len() - 1];
+        assert!((d.time() - now).abs() < 2e-3);
+        assert!(
+            now - t[0] >= WINDOW_S,
+            "the window holds the plots' {WINDOW_S} s"
+        );
+        for (k, axis) in [(ArmPlot::X, 0), (ArmPlot::Y, 1), (ArmPlot::Z, 2)] {
+            let c = k.live_chart(w, WINDOW_S, 300);
+            assert_eq!(c.x_range, Some((now - WINDOW_S, now)), "{k:?} scrolls");
+            let x = c.lines.iter().find(|l| l.label.starts_with("X (")).unwrap();
+            let last = *x.points.last().unwrap();
+            assert_eq!(last, (now, tool[axis] * 1e3), "{k:?} ends at the tool");
+            assert!(x.points.iter().all(|p| p.0 >= now - WINDOW_S), "{k:?}");
+            assert!(
+                x.points.len() <= 2 * 300 + 1,
+                "downsampled: {}",
+                x.points.len()
+            );
+        }
+        // The pull along y shows on the y plot: it rose by the tool's pull over the window.
+        let y = ArmPlot::Y.live_chart(w, WINDOW_S, 300);
+        let x = y.lines.iter().find(|l| l.label == "X (y)").unwrap();
+        let top = x.points.iter().map(|p| p.1).fold(f64::MIN, f64::max);
+        assert!(top - rest[1] * 1e3 > 35.0, "pulled some 42 mm: {top}");
+        let fe = ArmPlot::Force.live_chart(w, WINDOW_S, 300);
+        let norm = fe.lines.iter().find(|l| l.label == "|Fe|").unwrap();
+        let f = d.last3("fe").unwrap();
+        let want = (f[0] * f[0] + f[1] * f[1] + f[2] * f[2]).sqrt();
+        assert!((norm.points.last().unwrap().1 - want).abs() < 1e-12);
+        let tau = ArmPlot::Torques.live_chart(w, WINDOW_S, 300);
+        assert_eq!(
+            tau.lines
+                .iter()
+                .filter(|l| l.label.starts_with('τ'))
+                .count(),
+            7
+        );
+        let (_, top) = tau.y_range.unwrap();
+        let limits: Vec<_> = tau.lines.iter().filter(|l| l.dashed).collect();
+        assert!(!limits.is_empty() && limits.iter().all(|l| l.points[0].1.abs() <= top));
+        assert_eq!(limits[0].label, "effort limits");
+        assert!(
+            y.lines.iter().all(|l| !l.dashed),
+            "the scrolling series are solid"
+        );
+        // The view's path covers the last PATH_S seconds only: it starts at the tool's sample
+        // of PATH_S seconds ago.
+        let (x1, x2, x3) = (w.series("x1"), w.series("x2"), w.series("x3"));
+        let start = (0..w.len())
+            .find(|&i| [x1[i], x2[i], x3[i]] == s.path[0])
+            .map(|i| t[i]);
+        assert!(
+            start.is_some_and(|s| s >= now - PATH_S && s < now - PATH_S + 0.01),
+            "the path starts at {start:?}, now {now}"
+        );
+        assert!(dist(*s.path.last().unwrap(), tool) < 0.01);
     }
 }

@@ -6,7 +6,10 @@ use impedance_core::arm::ArmRun;
 use impedance_core::palette::{self, Rgb};
 use impedance_plot::{Chart, Line};
 
+use std::ops::Range;
+
 use crate::plot::downsample::min_max;
+use crate::plot::spec::{live_span, partition};
 
 /// One plot of a URDF arm's run.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -86,14 +89,71 @@ impl ArmPlot {
         }
     }
 
+    /// The plots the hands-on mode scrolls over the last seconds of the live loop: the tool
+    /// against its targets on each axis, the force and the joint torques.
+    pub const LIVE: [ArmPlot; 5] = [
+        ArmPlot::X,
+        ArmPlot::Y,
+        ArmPlot::Z,
+        ArmPlot::Force,
+        ArmPlot::Torques,
+    ];
+
     /// Its chart of `run`, at most `columns` points wide per line (a grey ghost under it).
     pub fn chart(self, run: &ArmRun, ghost: Option<&ArmRun>, columns: usize) -> Chart {
-        let t = run.series("t");
+        self.chart_over(run, ghost, None, columns)
+    }
+
+    /// The hands-on mode's scrolling chart: the last `window` seconds of the live loop's samples
+    /// `run` (up to its newest), over the span every scrolling plot shows
+    /// ([`crate::plot::spec::live_span`]).
+    pub fn live_chart(self, run: &ArmRun, window: f64, columns: usize) -> Chart {
+        let now = match (run.col("t"), run.len()) {
+            (Some(c), n) if n > 0 => run.row(n - 1)[c],
+            _ => 0.0,
+        };
+        let span = live_span(now, window);
+        let mut c = self.chart_over(run, None, Some(span), columns);
+        c.x_range = Some(span);
+        // Drawn every few frames: the series solid (as the planar arm's scrolling plots; a
+        // dashed polyline is drawn dash by dash), and the effort limits beyond the y range left
+        // out (the first one drawn keeps the legend's entry).
+        let label = c
+            .lines
+            .iter()
+            .find(|l| l.points.len() == 2 && !l.label.is_empty() && l.dashed)
+            .map(|l| l.label.clone());
+        if let Some((_, top)) = c.y_range {
+            c.lines
+                .retain(|l| !(l.dashed && l.points.len() == 2 && l.points[0].1.abs() > top));
+        }
+        if let Some(label) = label {
+            if let Some(first) = c.lines.iter_mut().find(|l| l.dashed && l.points.len() == 2) {
+                first.label = label;
+            }
+        }
+        for l in c.lines.iter_mut().filter(|l| l.points.len() > 2) {
+            l.dashed = false;
+        }
+        c
+    }
+
+    /// Its chart of the samples of `run` within `span` (all of them when `None`).
+    fn chart_over(
+        self,
+        run: &ArmRun,
+        ghost: Option<&ArmRun>,
+        span: Option<(f64, f64)>,
+        columns: usize,
+    ) -> Chart {
+        let rows = rows_within(run, span);
+        let col = |name: &str| column(run, name, rows.clone());
+        let t = col("t");
+        let (x0, x1) = span.unwrap_or((
+            t.first().copied().unwrap_or(0.0),
+            t.last().copied().unwrap_or(1.0),
+        ));
         let line = |label: &str, color: Rgb, ys: &[f64], dashed: bool| {
-            let (x0, x1) = (
-                t.first().copied().unwrap_or(0.0),
-                t.last().copied().unwrap_or(1.0),
-            );
             let pts = min_max(&t, ys, x0, x1, columns);
             if dashed {
                 Line::dashed(label, color, pts)
@@ -101,8 +161,8 @@ impl ArmPlot {
                 Line::solid(label, color, pts)
             }
         };
-        let scaled =
-            |name: &str, k: f64| -> Vec<f64> { run.series(name).iter().map(|v| v * k).collect() };
+        let scaled = |name: &str, k: f64| -> Vec<f64> { col(name).iter().map(|v| v * k).collect() };
+        let norms = |names: &[&str], k: f64| norms_within(run, names, k, rows.clone());
         let mut c = Chart::over_time(self.title(), "");
         match self {
             ArmPlot::X | ArmPlot::Y | ArmPlot::Z => {
@@ -147,7 +207,7 @@ impl ArmPlot {
             }
             ArmPlot::Orientation => {
                 c.y_label = "|e_o| (mrad)".into();
-                let n = norms(run, &["eo1", "eo2", "eo3"], 1e3);
+                let n = norms(&["eo1", "eo2", "eo3"], 1e3);
                 c.lines
                     .push(line("|e_o| = |sin θ k|", palette::MEASURED, &n, false));
             }
@@ -161,29 +221,25 @@ impl ArmPlot {
                     c.lines.push(line(
                         &format!("Fe {}", ["x", "y", "z"][i]),
                         color,
-                        &run.series(&name),
+                        &col(&name),
                         false,
                     ));
                 }
                 c.lines.push(line(
                     "|Fe|",
                     palette::INK,
-                    &norms(run, &["fe1", "fe2", "fe3"], 1.0),
+                    &norms(&["fe1", "fe2", "fe3"], 1.0),
                     true,
                 ));
             }
             ArmPlot::Torques => {
                 c.y_label = "τ (N m)".into();
-                let (x0, x1) = (
-                    t.first().copied().unwrap_or(0.0),
-                    t.last().copied().unwrap_or(1.0),
-                );
                 for j in 0..run.n {
                     let color = JOINTS[j % JOINTS.len()];
                     c.lines.push(line(
                         &format!("τ{}", j + 1),
                         color,
-                        &run.series(&format!("tau{}", j + 1)),
+                        &col(&format!("tau{}", j + 1)),
                         false,
                     ));
                 }
@@ -208,12 +264,13 @@ impl ArmPlot {
                     }
                 }
                 // The limits far beyond the torques would flatten them: the torques set the range.
-                let peak = (1..=run.n)
-                    .flat_map(|j| run.series(&format!("tau{j}")))
-                    .fold(
-                        0.0f64,
-                        |m, v| if v.is_finite() { m.max(v.abs()) } else { m },
-                    );
+                let peak =
+                    (1..=run.n)
+                        .flat_map(|j| col(&format!("tau{j}")))
+                        .fold(
+                            0.0f64,
+                            |m, v| if v.is_finite() { m.max(v.abs()) } else { m },
+                        );
                 let lim = run
                     .limits
                     .iter()
@@ -226,20 +283,15 @@ impl ArmPlot {
                 c.y_label = "|S_q| (rad/s), V".into();
                 let s: Vec<String> = (1..=run.n).map(|j| format!("s{j}")).collect();
                 let names: Vec<&str> = s.iter().map(String::as_str).collect();
-                c.lines.push(line(
-                    "|S_q|",
-                    palette::MEASURED,
-                    &norms(run, &names, 1.0),
-                    false,
-                ));
                 c.lines
-                    .push(line("V", palette::SECOND, &run.series("v"), false));
+                    .push(line("|S_q|", palette::MEASURED, &norms(&names, 1.0), false));
+                c.lines.push(line("V", palette::SECOND, &col("v"), false));
                 c.scale = impedance_plot::Scale::SymLog(1e-3);
             }
             ArmPlot::Eta => {
                 c.y_label = "η (N m)".into();
                 c.lines
-                    .push(line("η", palette::MEASURED, &run.series("eta"), false));
+                    .push(line("η", palette::MEASURED, &col("eta"), false));
             }
             ArmPlot::Terms => {
                 c.y_label = "|term| (N m)".into();
@@ -253,8 +305,7 @@ impl ArmPlot {
                 for (p, label, color) in terms {
                     let s: Vec<String> = (1..=run.n).map(|j| format!("{p}{j}")).collect();
                     let names: Vec<&str> = s.iter().map(String::as_str).collect();
-                    c.lines
-                        .push(line(label, color, &norms(run, &names, 1.0), false));
+                    c.lines.push(line(label, color, &norms(&names, 1.0), false));
                 }
             }
         }
@@ -262,15 +313,38 @@ impl ArmPlot {
     }
 }
 
+/// The rows of `run` whose time lies within `span` (every row when `None`).
+fn rows_within(run: &ArmRun, span: Option<(f64, f64)>) -> Range<usize> {
+    let (Some((t0, t1)), Some(c)) = (span, run.col("t")) else {
+        return 0..run.len();
+    };
+    let t = |i: usize| run.row(i)[c];
+    let first = partition(run.len(), |i| t(i) < t0);
+    let last = partition(run.len(), |i| t(i) <= t1);
+    first..last.max(first)
+}
+
+/// One column's values over `rows` (none for a column the run has not).
+fn column(run: &ArmRun, name: &str, rows: Range<usize>) -> Vec<f64> {
+    match run.col(name) {
+        Some(c) => rows.map(|i| run.row(i)[c]).collect(),
+        None => Vec::new(),
+    }
+}
+
 /// The Euclidean norm of columns `names` at every sample, times `k`.
 pub fn norms(run: &ArmRun, names: &[&str], k: f64) -> Vec<f64> {
+    norms_within(run, names, k, 0..run.len())
+}
+
+/// [`norms`] over `rows`.
+fn norms_within(run: &ArmRun, names: &[&str], k: f64, rows: Range<usize>) -> Vec<f64> {
     let cols: Vec<usize> = names.iter().filter_map(|n| run.col(n)).collect();
-    (0..run.len())
-        .map(|i| {
-            let r = run.row(i);
-            cols.iter().map(|&c| r[c] * r[c]).sum::<f64>().sqrt() * k
-        })
-        .collect()
+    rows.map(|i| {
+        let r = run.row(i);
+        cols.iter().map(|&c| r[c] * r[c]).sum::<f64>().sqrt() * k
+    })
+    .collect()
 }
 
 #[cfg(test)]

@@ -193,12 +193,12 @@ pub struct Scene {
 }
 
 /// The points every sample's tool passes through, from run columns `p1..p3`.
-fn track(run: &ArmRun, p: &str, every: usize) -> Vec<P3> {
+fn track(run: &ArmRun, p: &str, from: usize, every: usize) -> Vec<P3> {
     let c: Vec<Option<usize>> = (1..=3).map(|i| run.col(&format!("{p}{i}"))).collect();
     let (Some(a), Some(b), Some(d)) = (c[0], c[1], c[2]) else {
         return Vec::new();
     };
-    (0..run.len())
+    (from..run.len())
         .step_by(every.max(1))
         .map(|i| {
             let r = run.row(i);
@@ -241,6 +241,18 @@ pub fn plane_patch(params: &ArmParams, near: P3, side: f64) -> Option<[P3; 4]> {
 impl Scene {
     /// The scene of sample `i` of `run` (`model` is the run's arm, `data` its workspace).
     pub fn of_run(run: &ArmRun, model: &Model, data: &mut Data, i: usize) -> Option<Scene> {
+        Scene::of_rows(run, model, data, i, 0)
+    }
+
+    /// [`Scene::of_run`] with the paths drawn from sample `from` on (the live loop's last
+    /// seconds out of the longer window its plots scroll over).
+    pub fn of_rows(
+        run: &ArmRun,
+        model: &Model,
+        data: &mut Data,
+        i: usize,
+        from: usize,
+    ) -> Option<Scene> {
         if run.is_empty() {
             return None;
         }
@@ -274,7 +286,8 @@ impl Scene {
             })
             .collect();
         let axes = [0, 1, 2].map(|c| [t.e[(0, c)], t.e[(1, c)], t.e[(2, c)]]);
-        let every = (run.len() / 400).max(1);
+        let from = from.min(run.len() - 1);
+        let every = ((run.len() - from) / 400).max(1);
         let centre = [0.0, 0.0, reach * 0.45];
         let plane = plane_patch(&run.params, tool_o, reach * 0.8);
         Some(Scene {
@@ -283,8 +296,8 @@ impl Scene {
             tool: (tool_o, axes),
             desired: triple(run, row, "xd"),
             target: triple(run, row, "xt"),
-            path: track(run, "x", every),
-            desired_path: track(run, "xd", every),
+            path: track(run, "x", from, every),
+            desired_path: track(run, "xd", from, every),
             plane,
             force: triple(run, row, "fe"),
             centre,
