@@ -127,3 +127,36 @@ test('a numeric prediction, a design task, a seeded variant and the course page\
     await context.close();
   }
 });
+
+test("the damping-ratio lesson's ζ readout, free and in contact, follows the sliders", { timeout: 4 * T_RUN }, async () => {
+  const { page, context, log } = await openPage(browser, '', { viewport: { width: 1024, height: 768 } });
+  try {
+    // Step 3: Sim 3's wall (k_w = 1000 N/m), Md = 1 kg, Kd = 100 N/m and the lesson's Bd = 20 N s/m.
+    await step(page, '?lesson=damping-ratio&step=3&present=1', 'damping-ratio', 3);
+    const zeta = async () => ({
+      x: await page.textContent('#zeta-free-x'),
+      y: await page.textContent('#zeta-free-y'),
+      contact: await page.textContent('#zeta-contact'),
+    });
+    assert.ok(await page.locator('#zeta').isVisible(), 'the readout is beside the step\'s sliders');
+    // 20 / (2 √(1 · 100)) = 1.00; 20 / (2 √(1 · 1100)) = 0.30.
+    assert.deepEqual(await zeta(), { x: '1.00', y: '1.00', contact: '0.30' });
+    assert.match(await page.textContent('#zeta'), /K = Kd \+ k_w = 1100 N\/m/);
+    await shot(page, 'damping-ratio-step3-1024x768-present');
+    // The paper's Bd = 60: 3.00 free, 60 / (2 √1100) = 0.90 in contact (docs/model.md §4).
+    await setSlider(page, 'impedance.damping', 60);
+    await waitIdle(page);
+    assert.deepEqual(await zeta(), { x: '3.00', y: '3.00', contact: '0.90' });
+    // A softer wall, 300 N/m: 60 / (2 √400) = 1.50.
+    await setSlider(page, 'wall.stiffness', 300);
+    await waitIdle(page);
+    assert.equal((await zeta()).contact, '1.50');
+    // Step 1: the push in free space, X1 with the desired second-order response over it.
+    await step(page, '?lesson=damping-ratio&step=1&present=1', 'damping-ratio', 1);
+    assert.match(await page.textContent('#zeta'), /no wall/);
+    await shot(page, 'damping-ratio-step1-1024x768-present');
+    assert.deepEqual(log.pageErrors, []);
+  } finally {
+    await context.close();
+  }
+});

@@ -1,6 +1,7 @@
 //! Second-order responses (docs/model.md §4): the damping ratio of the desired impedance, free
-//! and against a wall, the response the desired impedance would give to a push, and the step
-//! response of a recorded column (its overshoot and settling time), which the lessons grade.
+//! and against a wall, the response the desired impedance would give to a push or to the run's
+//! own recorded force, and the step response of a recorded column (its overshoot and settling
+//! time), which the lessons grade.
 
 use nalgebra::Vector2;
 
@@ -77,6 +78,59 @@ pub fn push_response(run: &Run) -> Vec<[f64; 2]> {
         y += (k1y + k2y * 2.0 + k3y * 2.0 + k4y) * (dt / 6.0);
         v += (k1v + k2v * 2.0 + k3v * 2.0 + k4v) * (dt / 6.0);
         k += 1;
+    }
+    out
+}
+
+/// The response the desired impedance alone would give to the run's own recorded force
+/// (docs/model.md §4): `X = Xd - y`, m, at every sample, with
+/// `Md yddot + Bd ydot + Kd y = Fe(t) - F_ref` (14) from rest at the first sample, `Fe` the
+/// recorded force (N, linear between samples: the wall's, the push's, a hand's), integrated by
+/// RK4 at the run's step `dt` with the parameters in force at each step (events, §8). What an
+/// ideal mass-spring-damper `Md, Bd, Kd` does under the force the arm met; the achieved `X` is
+/// drawn against it. For the paper's scheme it is its filter's `X~d` up to the sampling of `Fe`;
+/// for a law without a filter (§19) it is the impedance the law aims at.
+pub fn force_response(run: &Run) -> Vec<[f64; 2]> {
+    let p = &run.params;
+    let in_force = InForce::new(p);
+    let dt = p.sim.dt;
+    let (mut y, mut v) = (Vector2::<f64>::zeros(), Vector2::<f64>::zeros());
+    let mut out = Vec::with_capacity(run.samples.len());
+    let x_at = |q: &Params, t: f64, y: &Vector2<f64>| {
+        let d = crate::trajectory::desired(&q.trajectory, t);
+        [d.x[0] - y[0], d.x[1] - y[1]]
+    };
+    let Some(first) = run.samples.first() else {
+        return out;
+    };
+    out.push(x_at(in_force.at(first.t), first.t, &y));
+    for w in run.samples.windows(2) {
+        let (a, b) = (&w[0], &w[1]);
+        let span = b.t - a.t;
+        // The run's steps between the two samples (at least one), and Fe linear across them.
+        let steps = libm::round(span / dt).max(1.0);
+        let h = span / steps;
+        let fe = |t: f64| {
+            let u = if span > 0.0 { (t - a.t) / span } else { 1.0 };
+            Vector2::new(
+                a.fe[0] + (b.fe[0] - a.fe[0]) * u,
+                a.fe[1] + (b.fe[1] - a.fe[1]) * u,
+            )
+        };
+        for k in 0..steps as u64 {
+            let t = a.t + k as f64 * h;
+            let q = &in_force.at(t).impedance;
+            let acc =
+                |t: f64, y: &Vector2<f64>, v: &Vector2<f64>| filter_acceleration(q, y, v, &fe(t));
+            let m = 0.5 * h;
+            let (k1y, k1v) = (v, acc(t, &y, &v));
+            let (k2y, k2v) = (v + k1v * m, acc(t + m, &(y + k1y * m), &(v + k1v * m)));
+            let (k3y, k3v) = (v + k2v * m, acc(t + m, &(y + k2y * m), &(v + k2v * m)));
+            let (k4y, k4v) = (v + k3v * h, acc(t + h, &(y + k3y * h), &(v + k3v * h)));
+            y += (k1y + k2y * 2.0 + k3y * 2.0 + k4y) * (h / 6.0);
+            v += (k1v + k2v * 2.0 + k3v * 2.0 + k4v) * (h / 6.0);
+        }
+        out.push(x_at(in_force.at(b.t), b.t, &y));
     }
     out
 }

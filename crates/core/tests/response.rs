@@ -8,7 +8,9 @@
 wasm_bindgen_test::wasm_bindgen_test_configure!(run_in_browser);
 
 use impedance_core::record::Column;
-use impedance_core::response::{damping_ratio, push_response, step_response, DampingRatios};
+use impedance_core::response::{
+    damping_ratio, force_response, push_response, step_response, DampingRatios,
+};
 use impedance_core::sampling::{hold_gain, inertia_overestimate};
 use impedance_core::{simulate, Params, Run, Sample, Scenario};
 use wasm_bindgen_test::wasm_bindgen_test;
@@ -150,6 +152,70 @@ fn the_desired_response_to_a_push() {
     let ideal = push_response(&run);
     assert!(run.samples.iter().all(|s| s.xt == s.xd));
     assert!(ideal.iter().any(|x| x[0] < 0.27));
+}
+
+/// The closed-form step response of `M y'' + B y' + K y = F` from rest, m, `tau` s after the
+/// step (docs/model.md §4), for an underdamped, a critically damped and an overdamped axis.
+fn step_closed_form(m: f64, b: f64, k: f64, f: f64, tau: f64) -> f64 {
+    let w = (k / m).sqrt();
+    let z = b / (2.0 * (m * k).sqrt());
+    let shape = if (z - 1.0).abs() < 1e-12 {
+        (1.0 + w * tau) * (-w * tau).exp()
+    } else if z < 1.0 {
+        let wd = w * (1.0 - z * z).sqrt();
+        (-z * w * tau).exp() * ((wd * tau).cos() + z * w / wd * (wd * tau).sin())
+    } else {
+        let r = w * (z * z - 1.0).sqrt();
+        let (p1, p2) = (-z * w + r, -z * w - r);
+        (p2 * (p1 * tau).exp() - p1 * (p2 * tau).exp()) / (p2 - p1)
+    };
+    f / k * (1.0 - shape)
+}
+
+/// The desired impedance's response to the run's own recorded force: under a held 3 N push in
+/// free space the recorded Fe is the step, and the response is the closed-form step response
+/// of Md, Bd, Kd (here ζ = 0.3, 1 and 3); it is the paper's filter's X~d; the classical
+/// controller (no filter: X~d = Xd) gets it too.
+#[wasm_bindgen_test(unsupported = test)]
+fn the_desired_response_to_the_recorded_force_is_the_closed_form_step() {
+    for bd in [6.0, 20.0, 60.0] {
+        let run = simulate(&held_push(bd)).unwrap();
+        let ideal = force_response(&run);
+        assert_eq!(ideal.len(), run.samples.len());
+        let mut worst = 0.0f64;
+        for (s, x) in run.samples.iter().zip(&ideal) {
+            let y = if s.t < 0.5 {
+                0.0
+            } else {
+                step_closed_form(1.0, bd, 100.0, 3.0, s.t - 0.5)
+            };
+            worst = worst.max((x[0] - (0.284 - y)).abs());
+            assert_eq!(x[1], s.xd[1], "no force along y: t = {}", s.t);
+        }
+        // Fe is known at the samples only: the step's edge, 1 ms wide, costs some 0.1 mm of
+        // the 30 mm step at most.
+        assert!(worst < 1.5e-4, "Bd = {bd}: {worst} m off the closed form");
+        let off_xt = run
+            .samples
+            .iter()
+            .zip(&ideal)
+            .map(|(s, x)| (s.xt[0] - x[0]).abs())
+            .fold(0.0, f64::max);
+        assert!(
+            off_xt < 1.5e-4,
+            "Bd = {bd}: {off_xt} m off the filter's X~d"
+        );
+    }
+    let mut p = held_push(20.0);
+    p.controller.kind = impedance_core::params::ControllerKind::Classical;
+    let run = simulate(&p).unwrap();
+    let ideal = force_response(&run);
+    let end = ideal[ideal.len() - 1][0];
+    assert!(
+        (end - (0.284 - 0.03)).abs() < 1e-4,
+        "settles 30 mm back: {end}"
+    );
+    assert!(run.samples.iter().all(|s| s.xt == s.xd), "no filter");
 }
 
 /// The hold's rule: `mu_max (alpha + gamma) T` is about 3 at 250 Hz, where the run diverges, and

@@ -3,6 +3,7 @@
 //! click away in a disclosure.
 
 use impedance_core::params::path;
+use impedance_core::response::DampingRatios;
 use leptos::prelude::*;
 use serde_json::Value;
 
@@ -14,7 +15,7 @@ use crate::state::use_lab;
 use crate::switches::sampled_loop;
 
 use super::anatomy::SwitchRow;
-use super::cited;
+use super::{cited, ModelLink};
 
 const TORQUE_LIMIT: &str = "controller.torque_limit";
 
@@ -48,6 +49,46 @@ fn Switch(group: Group) -> impl IntoView {
         }.into_any()),
         Group::RealRobot => Some(view! { <SwitchRow switch=|_| sampled_loop()/> <RateRow/> }.into_any()),
         _ => None,
+    }
+}
+
+/// The damping ratio of the desired impedance beside its sliders (docs/model.md §4):
+/// `ζ = Bd / (2 √(Md K))`, per axis in free space (`K = Kd`) and along x in contact with the
+/// wall (`K = Kd + k_w`), from the parameters in force.
+#[component]
+fn ZetaRow() -> impl IntoView {
+    let lab = use_lab();
+    let z = Memo::new(move |_| lab.params.with(DampingRatios::of));
+    let fmt = |v: Option<f64>| v.map_or("–".to_string(), |v| format!("{v:.2}"));
+    let wall = move || {
+        lab.params.with(|p| {
+            p.wall
+                .enabled
+                .then(|| p.impedance.stiffness[0] + p.wall.stiffness)
+        })
+    };
+    let shown = move || {
+        ["impedance.damping", "impedance.mass", "impedance.stiffness"]
+            .iter()
+            .any(|p| lab.control_shown(p))
+    };
+    view! {
+        <p class="hint zeta" id="zeta" hidden=move || !shown()>
+            "ζ = Bd / (2 √(Md K)): free space (K = Kd) x "
+            <output id="zeta-free-x">{move || fmt(z.get().free[0])}</output>", y "
+            <output id="zeta-free-y">{move || fmt(z.get().free[1])}</output>
+            {move || match wall() {
+                Some(k) => view! {
+                    "; in contact (K = Kd + k_w = " {format_number(k)} " N/m) x "
+                    <output id="zeta-contact">{fmt(z.get().contact)}</output>
+                }.into_any(),
+                None => view! { "; no wall" }.into_any(),
+            }}
+            <span class="zeta-why">
+                ". No overshoot from ζ = 1 (critical damping) up; below, a step overshoots by e^(−πζ/√(1−ζ²)) "
+                <ModelLink section=4/>
+            </span>
+        </p>
     }
 }
 
@@ -155,6 +196,7 @@ pub fn GroupPanel(group: Group) -> impl IntoView {
             <h2>{cited(group.title())}</h2>
             <Switch group=group/>
             {rows}
+            {(group == Group::Impedance).then(|| view! { <ZetaRow/> })}
         </section>
     }
 }

@@ -161,6 +161,38 @@ pub fn live_chart(
     over_time(kind, title, scale, span, lines)
 }
 
+/// The label of the desired second-order response on the position plots.
+pub const DESIRED_RESPONSE: &str = "desired (Md, Bd, Kd)";
+
+/// The position plots' dashed "desired (Md, Bd, Kd)" line: what the ideal mass-spring-damper
+/// of the desired impedance does under the run's own recorded force
+/// ([`impedance_core::response::force_response`], docs/model.md §4), m, within `span`; none for
+/// another plot, or when no force acts in the run (it is then Xd itself).
+fn desired_response(kind: PlotKind, run: &Run, span: (f64, f64), columns: usize) -> Option<Line> {
+    let axis = match kind {
+        PlotKind::X1 => 0,
+        PlotKind::X2 => 1,
+        _ => return None,
+    };
+    if !run.samples.iter().any(|s| s.fe != [0.0, 0.0]) {
+        return None;
+    }
+    let ideal = impedance_core::response::force_response(run);
+    let smp = &run.samples;
+    let n = smp.len().min(ideal.len());
+    let first = partition(n, |i| smp[i].t < span.0);
+    let last = partition(n, |i| smp[i].t <= span.1);
+    let pts = min_max_by(
+        last.saturating_sub(first),
+        |i| smp[first + i].t,
+        |i| ideal[first + i][axis],
+        span.0,
+        span.1,
+        columns,
+    );
+    Some(Line::dashed(DESIRED_RESPONSE, palette::SECOND, pts).width(1.5))
+}
+
 /// Builds the chart `kind` of `run` in `view`, with the pinned run `ghost` under it (wide and
 /// pale), downsampled to `columns` pixel columns.
 pub fn chart(kind: PlotKind, run: &Run, ghost: Option<&Run>, view: View, columns: usize) -> Chart {
@@ -189,6 +221,7 @@ pub fn chart(kind: PlotKind, run: &Run, ghost: Option<&Run>, view: View, columns
             .iter()
             .map(|s| Line::solid(s.label.text(p), s.color(), of(run, s))),
     );
+    lines.extend(desired_response(kind, run, span, columns));
     lines.extend(level_lines(kind.levels(run), span));
     let marks = event_marks(p, &lines, span);
     lines.extend(marks);
@@ -288,6 +321,46 @@ mod tests {
             .any(|l| l.label.starts_with("analytic steady state 0.909")));
         let x1 = lines(PlotKind::X1, &run, View::Full);
         assert!(x1.lines.iter().any(|l| l.label.starts_with("wall")));
+    }
+
+    #[test]
+    fn a_push_draws_the_desired_response_over_x1() {
+        let mut p = Params::preset(Scenario::Paper1);
+        p.trajectory.amplitude = [0.0; 2];
+        p.trajectory.start = p.trajectory.center;
+        p.push.force = [3.0, 0.0];
+        p.push.start = 0.2;
+        p.push.duration = 1.0;
+        p.sim.duration = 1.0;
+        p.impedance.damping = [20.0; 2];
+        let run = simulate(&p).unwrap();
+        let c = lines(PlotKind::X1, &run, View::Full);
+        let d = c
+            .lines
+            .iter()
+            .find(|l| l.label == DESIRED_RESPONSE)
+            .unwrap();
+        assert!(d.dashed);
+        let ideal = impedance_core::response::force_response(&run);
+        let end = *d.points.last().unwrap();
+        assert_eq!(
+            end,
+            (
+                run.samples[run.samples.len() - 1].t,
+                ideal[ideal.len() - 1][0]
+            )
+        );
+        // Critically damped, 0.8 s = 8 / omega after the step: 0.3 % short of the 30 mm.
+        assert!((end.1 - (0.284 - 0.03)).abs() < 2e-4, "{end:?}");
+        // No force, no desired response: it would be Xd itself.
+        assert!(!lines(PlotKind::X1, &short(Scenario::Paper1), View::Full)
+            .lines
+            .iter()
+            .any(|l| l.label == DESIRED_RESPONSE));
+        assert!(!lines(PlotKind::Force, &run, View::Full)
+            .lines
+            .iter()
+            .any(|l| l.label == DESIRED_RESPONSE));
     }
 
     #[test]
