@@ -139,6 +139,10 @@ test("the damping-ratio lesson's ζ readout, free and in contact, follows the sl
       contact: await page.textContent('#zeta-contact'),
     });
     assert.ok(await page.locator('#zeta').isVisible(), 'the readout is beside the step\'s sliders');
+    // The step asks for ζ in contact and veils the impedance panel until the pick: the readout,
+    // the same numbers, is veiled too.
+    assert.deepEqual(await zeta(), { x: '?', y: '?', contact: '?' }, 'no answer before the pick');
+    await page.click('#lesson-card .choice[data-choice-index="2"]');
     // 20 / (2 √(1 · 100)) = 1.00; 20 / (2 √(1 · 1100)) = 0.30.
     assert.deepEqual(await zeta(), { x: '1.00', y: '1.00', contact: '0.30' });
     assert.match(await page.textContent('#zeta'), /K = Kd \+ k_w = 1100 N\/m/);

@@ -59,7 +59,15 @@ fn Switch(group: Group) -> impl IntoView {
 fn ZetaRow() -> impl IntoView {
     let lab = use_lab();
     let z = Memo::new(move |_| lab.params.with(DampingRatios::of));
-    let fmt = |v: Option<f64>| v.map_or("–".to_string(), |v| format!("{v:.2}"));
+    // While a step veils the impedance panel until the pick, the readout (the same numbers)
+    // is veiled too: it would give the answer away.
+    let fmt = move |v: Option<f64>| {
+        if lab.veiled("impedance") {
+            "?".to_string()
+        } else {
+            v.map_or("–".to_string(), |v| format!("{v:.2}"))
+        }
+    };
     let wall = move || {
         lab.params.with(|p| {
             p.wall
@@ -74,7 +82,8 @@ fn ZetaRow() -> impl IntoView {
     };
     view! {
         <p class="hint zeta" id="zeta" hidden=move || !shown()>
-            "ζ = Bd / (2 √(Md K)): free space (K = Kd) x "
+            "ζ"<span class="zeta-why">" = Bd / (2 √(Md K))"</span>": free space"
+            <span class="zeta-why">" (K = Kd)"</span>" x "
             <output id="zeta-free-x">{move || fmt(z.get().free[0])}</output>", y "
             <output id="zeta-free-y">{move || fmt(z.get().free[1])}</output>
             {move || match wall() {

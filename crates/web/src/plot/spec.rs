@@ -162,9 +162,9 @@ pub fn live_chart(
 }
 
 /// The label of the desired second-order response on the position plots.
-pub const DESIRED_RESPONSE: &str = "desired (Md, Bd, Kd)";
+pub const DESIRED_RESPONSE: &str = "ideal";
 
-/// The position plots' dashed "desired (Md, Bd, Kd)" line: what the ideal mass-spring-damper
+/// The position plots' dashed "ideal" line: what the ideal mass-spring-damper
 /// of the desired impedance does under the run's own recorded force
 /// ([`impedance_core::response::force_response`], docs/model.md §4), m, within `span`; none for
 /// another plot, or when no force acts in the run (it is then Xd itself).
