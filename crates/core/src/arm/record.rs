@@ -31,7 +31,7 @@ fn term_names(kind: ControllerKind) -> &'static [&'static str] {
 }
 
 /// The column names for `model`'s joints under the law of `kind`: the same base columns for
-/// every kind, then its terms ([`term_names`]).
+/// every kind, then its terms (`term_names`).
 pub fn columns_for(model: &Model, kind: ControllerKind) -> Vec<String> {
     let n = model.n();
     let mut c = vec!["t".to_string()];

@@ -293,7 +293,7 @@ impl Model {
     /// qdd_r)`, without forming `W`, after [`Model::forward`]: by duality block `j` of `W^T s` is
     /// `Y_j^T w_j` with `w_j = X_j w_(j-1) + S_j s_j` (the velocity recursion driven by `s`), and
     /// `W x` is the backward pass of the body forces `Y_j x_j`. O(n) where forming `W` is O(n^2).
-    /// The columns of `Y_j` keep their structural zeros out of the arithmetic ([`Z`]): the same
+    /// The columns of `Y_j` keep their structural zeros out of the arithmetic (`Z`): the same
     /// numbers as [`Model::regressor`]'s dense columns, in a third of the operations.
     #[allow(clippy::too_many_arguments)]
     pub fn regressor_products(
