@@ -7,6 +7,8 @@
 #[cfg(all(target_arch = "wasm32", feature = "browser-tests"))]
 wasm_bindgen_test::wasm_bindgen_test_configure!(run_in_browser);
 
+mod common;
+
 use impedance_core::arm::{
     run_to_end, simulate_arm, ArmExternal, ArmLoop, ArmParams, ArmRun, ArmStepper, Task,
     TorqueLimit, UrdfSource,
@@ -44,26 +46,7 @@ fn qp_ddot_is_the_derivative_of_qp_dot_along_a_run() {
             let o = &st.closed_loop().out.control;
             seen.push((st.time(), o.qp_dot.clone(), o.qp_ddot.clone()));
         }
-        let scale = seen
-            .iter()
-            .flat_map(|(_, _, dd)| dd.iter())
-            .fold(0.0f64, |m, v| m.max(v.abs()));
-        // Central differences over +-h and +-2h: an exact qp_ddot leaves an O(h^2) error, which
-        // shrinks about 4 times from 2h to h; a wrong one leaves an error that does not shrink.
-        let worst = |k: usize| {
-            let mut worst = 0.0f64;
-            for i in k..seen.len() - k {
-                let (t0, a, _) = &seen[i - k];
-                let (_, _, dd) = &seen[i];
-                let (t2, b, _) = &seen[i + k];
-                for j in 0..a.len() {
-                    let fd = (b[j] - a[j]) / (t2 - t0);
-                    worst = worst.max((fd - dd[j]).abs() / scale);
-                }
-            }
-            worst
-        };
-        let (w1, w2) = (worst(1), worst(2));
+        let (w1, w2, scale) = common::central_difference_errors(&seen);
         eprintln!("{scenario} {task:?}: qp_ddot against central differences of qp_dot: {w1:e} (h), {w2:e} (2h) of max |qp_ddot| = {scale}");
         assert!(
             w1 < 1e-4 && w2 / w1 > 3.0,

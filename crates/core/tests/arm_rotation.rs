@@ -4,6 +4,8 @@
 #[cfg(all(target_arch = "wasm32", feature = "browser-tests"))]
 wasm_bindgen_test::wasm_bindgen_test_configure!(run_in_browser);
 
+mod common;
+
 use impedance_core::apparent::{fit, Apparent, FIT_FROM_S};
 use impedance_core::arm::{
     base_width, simulate_arm, ArmExternal, ArmLoop, ArmParams, ArmStepper, Task, ARM_SPECS,
@@ -373,24 +375,7 @@ fn qp_ddot_is_the_derivative_of_qp_dot_under_a_torque() {
             y_o.iter().all(|v| v.abs() > 1e-3),
             "the torque turns the target: {y_o:?}"
         );
-        let scale = seen
-            .iter()
-            .flat_map(|(_, _, dd)| dd.iter())
-            .fold(0.0f64, |m, v| m.max(v.abs()));
-        let worst = |k: usize| {
-            let mut worst = 0.0f64;
-            for i in k..seen.len() - k {
-                let (t0, a, _) = &seen[i - k];
-                let (_, _, dd) = &seen[i];
-                let (t2, b, _) = &seen[i + k];
-                for j in 0..a.len() {
-                    let fd = (b[j] - a[j]) / (t2 - t0);
-                    worst = worst.max((fd - dd[j]).abs() / scale);
-                }
-            }
-            worst
-        };
-        let (w1, w2) = (worst(1), worst(2));
+        let (w1, w2, scale) = common::central_difference_errors(&seen);
         eprintln!(
             "{scenario}: qp_ddot against central differences: {w1:e} (h), {w2:e} (2h) of {scale}"
         );

@@ -7,7 +7,7 @@ use std::sync::OnceLock;
 use impedance_core::dynamics::Body;
 use impedance_core::params::{ControllerKind, ForceMap, RegressorForm};
 use impedance_core::{simulate, Params, Run, Scenario};
-use nalgebra::Vector2;
+use nalgebra::{DVector, Vector2};
 
 /// SplitMix64: small, seeded, identical on native and wasm32.
 #[derive(Clone, Debug)]
@@ -196,4 +196,29 @@ pub fn made_run(mut params: Params, times: &[f64], f: impl Fn(f64) -> Made) -> R
         })
         .collect();
     Run { params, samples }
+}
+
+/// `qp_ddot` against central differences of `qp_dot` along a run (docs/model.md §18.10): from
+/// `(t, qp_dot, qp_ddot)` at every step, the worst error over +-h and over +-2h, relative to the
+/// largest |qp_ddot|, and that scale. An exact `qp_ddot` leaves an O(h^2) error that shrinks about
+/// 4 times from 2h to h; a wrong one leaves an error that does not shrink.
+pub fn central_difference_errors(seen: &[(f64, DVector<f64>, DVector<f64>)]) -> (f64, f64, f64) {
+    let scale = seen
+        .iter()
+        .flat_map(|(_, _, dd)| dd.iter())
+        .fold(0.0f64, |m, v| m.max(v.abs()));
+    let worst = |k: usize| {
+        let mut worst = 0.0f64;
+        for i in k..seen.len() - k {
+            let (t0, a, _) = &seen[i - k];
+            let (_, _, dd) = &seen[i];
+            let (t2, b, _) = &seen[i + k];
+            for j in 0..a.len() {
+                let fd = (b[j] - a[j]) / (t2 - t0);
+                worst = worst.max((fd - dd[j]).abs() / scale);
+            }
+        }
+        worst
+    };
+    (worst(1), worst(2), scale)
 }
