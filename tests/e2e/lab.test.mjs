@@ -351,6 +351,27 @@ function sameJson(a, b) {
   return JSON.stringify(x) === JSON.stringify(y) || (Array.isArray(x) && Array.isArray(y) && x.length === y.length && x.every((v, i) => v === y[i]));
 }
 
+// Every chart on screen keeps a readable drawing area: its canvas's data-plot-area (the plotting
+// area inside the title, the legend and the axes, CSS px, written by the page at each drawing)
+// at least PLOT_AREA_MIN px high. A projector's layout that squeezes a plot under a banner, a
+// second plot or a panel (or a legend of three rows) fails here.
+const PLOT_AREA_MIN = 150;
+
+async function plotAreas(page, where) {
+  const read = () => page.evaluate(() => [...document.querySelectorAll('canvas[data-plot], canvas[data-live]')]
+    .filter((c) => c.dataset.plot !== 'arm' && c.dataset.live !== 'arm' && c.checkVisibility() && c.clientHeight > 0)
+    .map((c) => ({ plot: c.dataset.plot || c.dataset.live, css: c.clientHeight, area: c.dataset.plotArea || null })));
+  // The canvases are drawn again once the layout settles (a resize redraws): wait for that; a
+  // wait that ends without it is not a pass, the areas read then are the verdict.
+  await page.waitForFunction((min) => [...document.querySelectorAll('canvas[data-plot], canvas[data-live]')]
+    .filter((c) => c.dataset.plot !== 'arm' && c.dataset.live !== 'arm' && c.checkVisibility() && c.clientHeight > 0)
+    .every((c) => c.dataset.plotArea && Number(c.dataset.plotArea.split(' ')[1]) >= min), PLOT_AREA_MIN, { timeout: 5000 }).catch(() => {});
+  const areas = await read();
+  return areas
+    .filter((a) => !(Number((a.area || '').split(' ')[1]) >= PLOT_AREA_MIN))
+    .map((a) => `${where}: plot ${a.plot}: drawing area ${a.area ?? 'not drawn'} px in a canvas ${a.css} px high`);
+}
+
 test('the lessons: a list of at least eleven; every step, in presenter mode at 1024x768, loads, highlights its plot and reveals its answer', { timeout: 90 * T_RUN }, async () => {
   const { page, context } = await openPage(browser, '', { viewport: { width: 1280, height: 800 } });
   let names;
@@ -369,6 +390,7 @@ test('the lessons: a list of at least eleven; every step, in presenter mode at 1
   } finally {
     await context.close();
   }
+  const squeezed = [];
   for (const name of names) {
     for (let step = 1; ; step++) {
       const { page, context, log } = await openPage(browser, `?lesson=${name}&step=${step}&present=1`, { viewport: { width: 1024, height: 768 }, wait: false });
@@ -403,6 +425,7 @@ test('the lessons: a list of at least eleven; every step, in presenter mode at 1
             await page.waitForSelector('#lesson-task-verdict[data-met="false"]', { timeout: T_RUN });
           }
           await shot(page, `lesson-${name}-${step}-present-1024x768`);
+          squeezed.push(...(await plotAreas(page, `${name} ${step}`)));
           assert.deepEqual(log.pageErrors, [], 'no page error');
           if (!(await page.locator('#lesson-next').count())) break;
           continue;
@@ -460,6 +483,7 @@ test('the lessons: a list of at least eleven; every step, in presenter mode at 1
           await waitLiveTime(page, (await live(page)).t + 1.5);
         }
         await shot(page, `lesson-${name}-${step}-present-1024x768`);
+        squeezed.push(...(await plotAreas(page, `${name} ${step}`)));
         assert.deepEqual(log.pageErrors, [], 'no page error');
         const last = !(await page.locator('#lesson-next').count());
         if (last) break;
@@ -468,6 +492,8 @@ test('the lessons: a list of at least eleven; every step, in presenter mode at 1
       }
     }
   }
+  // After the whole walk, so that one run lists every squeezed plot (and leaves every screenshot).
+  assert.deepEqual(squeezed, [], `every plot on the projector keeps a drawing area of ${PLOT_AREA_MIN} px or more`);
 });
 
 test('a lesson\'s objectives, the teacher\'s switch (answer and notes) and its printable page', { timeout: 4 * T_RUN }, async () => {

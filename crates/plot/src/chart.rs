@@ -479,11 +479,14 @@ pub fn draw<DB: DrawingBackend>(
     }
     layout.legend(&entries, style)?;
     let (xr, yr) = cc.plotting_area().get_pixel_range();
+    // Squeezed under its title, legend and axes, plotters still reports a plotting area (its
+    // sizes saturate over the title); the layout's own sums say how much room was left.
+    let room = layout.frame();
     Ok(Frame {
         left: f64::from(xr.start),
         top: f64::from(yr.start),
-        width: f64::from(xr.end - xr.start),
-        height: f64::from(yr.end - yr.start),
+        width: f64::from(xr.end - xr.start).min(room.width),
+        height: f64::from(yr.end - yr.start).min(room.height),
     })
 }
 

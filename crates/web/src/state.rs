@@ -340,10 +340,12 @@ impl Lab {
             .is_some_and(|s| s.look.iter().any(|n| n == name))
     }
 
-    /// The zoom of fonts and lines on the canvases: 1.6 in presenter mode, 1 otherwise (untracked).
+    /// The zoom of fonts and lines on the canvases: 1.4 in presenter mode (readable on a
+    /// projector, and the title, legend and axes leave the plot its room), 1 otherwise
+    /// (untracked).
     pub fn zoom(&self) -> f64 {
         if self.present.get_untracked() {
-            1.6
+            1.4
         } else {
             1.0
         }

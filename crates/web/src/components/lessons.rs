@@ -105,9 +105,11 @@ pub fn open(lab: Lab, runner: Runner, live: Live, lesson: usize, step: usize, se
     show_highlight();
 }
 
-/// Scrolls the first highlighted plot of the step into view in its pane (side by side with the
-/// controls only: on a phone the student reads the step first).
+/// Scrolls the first highlighted plot of the step on screen into view in its pane (side by side
+/// with the controls only: on a phone the student reads the step first). Cards hidden by the
+/// mode or the arm (a `display: none` wrapper) have no box and are skipped.
 fn show_highlight() {
+    use wasm_bindgen::JsCast;
     let wide = web_sys::window()
         .and_then(|w| w.inner_width().ok())
         .and_then(|v| v.as_f64())
@@ -115,13 +117,16 @@ fn show_highlight() {
     if wide {
         set_timeout(
             || {
-                let card = web_sys::window().and_then(|w| w.document()).and_then(|d| {
-                    d.query_selector(
-                        ".plots > div:not([hidden]) > .card.highlight, .plots > .card.highlight",
-                    )
-                    .ok()
-                    .flatten()
-                });
+                let Some(list) = web_sys::window()
+                    .and_then(|w| w.document())
+                    .and_then(|d| d.query_selector_all(".plots .card.highlight").ok())
+                else {
+                    return;
+                };
+                let card = (0..list.length())
+                    .filter_map(|i| list.item(i))
+                    .filter_map(|n| n.dyn_into::<web_sys::Element>().ok())
+                    .find(|e| e.client_height() > 0);
                 if let Some(c) = card {
                     c.scroll_into_view_with_bool(true);
                 }

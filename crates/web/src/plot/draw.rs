@@ -23,15 +23,26 @@ pub fn on(
     root.present().map_err(err)
 }
 
-/// Draws one chart on a canvas.
+/// Draws one chart on a canvas and marks the canvas with its plotting area
+/// (`data-plot-area="WIDTH HEIGHT"`, CSS pixels: the test contract of docs/architecture.md), so
+/// a test can see a plot squeezed to a strip by its layout.
 pub fn chart(
     canvas: web_sys::HtmlCanvasElement,
     chart: &Chart,
     style: Style,
 ) -> Result<(), String> {
-    on(canvas, |area| {
-        impedance_plot::chart::draw(area, chart, style).map(|_| ())
-    })
+    let mut frame = None;
+    on(canvas.clone(), |area| {
+        frame = Some(impedance_plot::chart::draw(area, chart, style)?);
+        Ok(())
+    })?;
+    if let Some(f) = frame {
+        let css = f.scaled(1.0 / crate::browser::device_pixel_ratio());
+        let text = format!("{:.0} {:.0}", css.width, css.height);
+        // An attribute the browser refuses only fails the test that reads it.
+        let _ = canvas.set_attribute("data-plot-area", &text);
+    }
+    Ok(())
 }
 
 /// A canvas before any run: the plot's title and a note, so the page's shape stays readable.
