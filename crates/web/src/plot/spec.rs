@@ -97,7 +97,7 @@ fn event_marks(p: &Params, lines: &[Line], (t0, t1): (f64, f64)) -> Vec<Line> {
 fn symlog_title(base: &str, kind: PlotKind, scale: Scale) -> Option<String> {
     match scale {
         Scale::SymLog(c) if kind.axis() != scale => {
-            Some(format!("{base}, symmetric log (linear within ±{c})"))
+            Some(format!("{base}, symlog (linear ±{c})"))
         }
         _ => None,
     }
@@ -407,7 +407,7 @@ mod tests {
         assert!(labels.contains(&"100".to_string()), "{labels:?}");
         let e = lines(PlotKind::Error, &run, View::SymLog(0.01));
         assert!(
-            e.title.contains("symmetric log (linear within ±0.01)"),
+            e.title.contains("symlog (linear ±0.01)"),
             "{}",
             e.title
         );
