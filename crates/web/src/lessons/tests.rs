@@ -919,3 +919,27 @@ fn scores_keep_the_first_answer_and_a_met_task() {
     assert_eq!(score::Scores::parse(&s.text()), s);
     assert_eq!(score::Scores::parse("{nonsense"), score::Scores::default());
 }
+
+/// Corrections of the presenter review (2026-12-22) that a check on a run cannot hold alone.
+/// force-tracking step 2: at rest with Fe = 0 the filter sits at y = −F_ref / Kd, so the target
+/// is X~d1 = Xd1 − y = Xd1 + F_ref / Kd (the 0.31 m its choice's check brackets on the
+/// counterfactual run; the sign once printed gives 0.21 m). admittance-impedance step 3: the
+/// classical controller's force is a train of impacts, not a settled force (its checks: the
+/// peak, and the force falling to zero between impacts).
+#[test]
+fn corrected_texts_stay_corrected() {
+    let lessons = all().as_ref().expect("every lesson parses");
+    let by = |n: &str| {
+        lessons
+            .iter()
+            .find(|l| l.name == n)
+            .unwrap_or_else(|| panic!("lesson {n}"))
+    };
+    let ft = &by("force-tracking").steps[1];
+    assert!(ft.text.contains("Xd1 + F_ref / Kd"), "{}", ft.text);
+    assert!(!ft.text.contains("Xd1 − F_ref / Kd"), "{}", ft.text);
+    let ai = &by("admittance-impedance").steps[2];
+    let explain = &ai.question.explain;
+    assert!(!explain.contains("settles"), "{explain}");
+    assert!(explain.contains("{peak"), "{explain}");
+}

@@ -235,7 +235,8 @@ const INFOS: [Info; 10] = {
             hint: "The links at time t, the end-effector path so far and the desired path; play or scrub through the run.",
             series: &[],
             axis: Scale::Linear,
-            views: &[View::Full],
+            // From 0.5 s: the contact alone, where a tenth of a millimetre shows.
+            views: &[View::Full, View::After(0.5)],
         },
         // PlotKind::X2
         Info {
