@@ -196,6 +196,19 @@ macro_rules! terms {
     };
 }
 
+/// The three terms of the classical law at one joint (docs/model.md §19): the task-space spring
+/// and damper through Jᵀ, the model's Ĉ q̇ + Ĝ and the null-space term (zero for the planar arm,
+/// whose J is square), the CLI's columns `tk`, `tm`, `tn` under `controller.kind = "classical"`.
+macro_rules! classical_terms {
+    ($k:ident, $m:ident, $n:ident) => {
+        &[
+            col($k, "τ_K = Jᵀ (Kd e + Bd ė + F_ref)"),
+            col($m, "τ_model = Ĉ q̇ + Ĝ"),
+            col($n, "τ_null"),
+        ]
+    };
+}
+
 /// The views of the terms of (47): the first milliseconds exceed 1000 N m.
 const TERM_VIEWS: &[View] = &[View::SymLog(1.0), View::Full, View::After(0.2)];
 
@@ -215,7 +228,8 @@ const INFOS: [Info; 10] = {
                 col(Xt1, "X~d1 modified (15)"),
             ],
             axis: Scale::Linear,
-            views: &[View::Full],
+            // From 0.5 s: the contact alone, where a tenth of a millimetre shows.
+            views: &[View::Full, View::After(0.5)],
         },
         // PlotKind::Force
         Info {
@@ -235,8 +249,7 @@ const INFOS: [Info; 10] = {
             hint: "The links at time t, the end-effector path so far and the desired path; play or scrub through the run.",
             series: &[],
             axis: Scale::Linear,
-            // From 0.5 s: the contact alone, where a tenth of a millimetre shows.
-            views: &[View::Full, View::After(0.5)],
+            views: &[View::Full],
         },
         // PlotKind::X2
         Info {
@@ -388,6 +401,34 @@ impl PlotKind {
             PlotKind::Force => FORCE,
             PlotKind::X1 => X1,
             _ => self.series(),
+        }
+    }
+
+    /// The series of this plot for a run of `p`: the terms plots show the classical law's three
+    /// terms (their sum is τ, docs/model.md §19) under `controller.kind = "classical"`, the five
+    /// of (47) otherwise; every other plot its own.
+    pub fn series_for(self, p: &Params) -> &'static [Series] {
+        use Column::*;
+        const CLASSICAL1: &[Series] = classical_terms!(Tk1, Tm1, Tn1);
+        const CLASSICAL2: &[Series] = classical_terms!(Tk2, Tm2, Tn2);
+        match (self, p.controller.kind) {
+            (PlotKind::Terms1, ControllerKind::Classical) => CLASSICAL1,
+            (PlotKind::Terms2, ControllerKind::Classical) => CLASSICAL2,
+            _ => self.series(),
+        }
+    }
+
+    /// The caption of this plot for a run of `p` (the terms plots name the law whose terms they
+    /// draw, [`PlotKind::series_for`]).
+    pub fn title_for(self, p: &Params) -> &'static str {
+        match (self, p.controller.kind) {
+            (PlotKind::Terms1, ControllerKind::Classical) => {
+                "terms of the classical law (§19), joint 1: τ1 = τ_K + τ_model + τ_null"
+            }
+            (PlotKind::Terms2, ControllerKind::Classical) => {
+                "terms of the classical law (§19), joint 2: τ2 = τ_K + τ_model + τ_null"
+            }
+            _ => self.title(),
         }
     }
 

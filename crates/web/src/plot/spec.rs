@@ -207,7 +207,7 @@ pub fn chart(kind: PlotKind, run: &Run, ghost: Option<&Run>, view: View, columns
     };
     let mut lines: Vec<Line> = Vec::new();
     if let Some(g) = ghost {
-        for (i, s) in kind.series().iter().enumerate() {
+        for (i, s) in kind.series_for(&g.params).iter().enumerate() {
             let label = if i == 0 { "pinned run (ghost)" } else { "" };
             lines.push(
                 Line::solid(label, palette::GHOST, of(g, s))
@@ -217,7 +217,7 @@ pub fn chart(kind: PlotKind, run: &Run, ghost: Option<&Run>, view: View, columns
         }
     }
     lines.extend(
-        kind.series()
+        kind.series_for(p)
             .iter()
             .map(|s| Line::solid(s.label.text(p), s.color(), of(run, s))),
     );
@@ -225,10 +225,11 @@ pub fn chart(kind: PlotKind, run: &Run, ghost: Option<&Run>, view: View, columns
     lines.extend(level_lines(kind.levels(run), span));
     let marks = event_marks(p, &lines, span);
     lines.extend(marks);
-    let title = match symlog_title(kind.title(), kind, scale) {
+    let base = kind.title_for(p);
+    let title = match symlog_title(base, kind, scale) {
         Some(t) => t,
-        None if span.0 > 0.0 => format!("{}, from t = {} s", kind.title(), span.0),
-        None => kind.title().to_string(),
+        None if span.0 > 0.0 => format!("{base}, from t = {} s", span.0),
+        None => base.to_string(),
     };
     over_time(kind, title, scale, span, lines)
 }
@@ -254,6 +255,38 @@ mod tests {
             .iter()
             .filter(|l| l.color != palette::GHOST)
             .collect()
+    }
+
+    /// Under the classical law (docs/model.md §19) the terms plots draw its three terms, by name,
+    /// and they add up to the torque applied (no clamp acts in this run).
+    #[test]
+    fn classical_terms_are_drawn_and_sum_to_tau() {
+        let mut p = Params::preset(Scenario::Paper3);
+        p.sim.duration = 0.5;
+        p.controller.kind = impedance_core::params::ControllerKind::Classical;
+        p.controller.torque_limit = None;
+        let run = simulate(&p).unwrap();
+        for (kind, j) in [(PlotKind::Terms1, 0), (PlotKind::Terms2, 1)] {
+            let c = lines(kind, &run, View::Full);
+            let labels: Vec<&str> = own(&c).iter().map(|l| l.label.as_str()).collect();
+            assert_eq!(
+                labels,
+                ["τ_K = Jᵀ (Kd e + Bd ė + F_ref)", "τ_model = Ĉ q̇ + Ĝ", "τ_null"],
+                "{kind:?}"
+            );
+            assert!(c.title.contains("classical law"), "{}", c.title);
+            let series = kind.series_for(&run.params);
+            let mut moved = 0.0_f64;
+            for s in &run.samples {
+                let sum: f64 = series.iter().map(|x| x.value(s)).sum();
+                assert!((sum - s.tau[j]).abs() <= 1e-9 * (1.0 + s.tau[j].abs()), "t = {}: {sum} against {}", s.t, s.tau[j]);
+                moved = moved.max(series[0].value(s).abs());
+            }
+            assert!(moved > 0.1, "the spring term acts: {moved}");
+        }
+        // The paper's law keeps its five terms.
+        let robust = short(Scenario::Paper3);
+        assert_eq!(own(&lines(PlotKind::Terms1, &robust, View::Full)).len(), 5);
     }
 
     #[test]
