@@ -96,9 +96,7 @@ fn event_marks(p: &Params, lines: &[Line], (t0, t1): (f64, f64)) -> Vec<Line> {
 /// The caption of a view on a symmetric log axis the plot does not have of its own.
 fn symlog_title(base: &str, kind: PlotKind, scale: Scale) -> Option<String> {
     match scale {
-        Scale::SymLog(c) if kind.axis() != scale => {
-            Some(format!("{base}, symlog (linear ±{c})"))
-        }
+        Scale::SymLog(c) if kind.axis() != scale => Some(format!("{base}, symlog (linear ±{c})")),
         _ => None,
     }
 }
@@ -271,7 +269,11 @@ mod tests {
             let labels: Vec<&str> = own(&c).iter().map(|l| l.label.as_str()).collect();
             assert_eq!(
                 labels,
-                ["τ_K = Jᵀ (Kd e + Bd ė + F_ref)", "τ_model = Ĉ q̇ + Ĝ", "τ_null"],
+                [
+                    "τ_K = Jᵀ (Kd e + Bd ė + F_ref)",
+                    "τ_model = Ĉ q̇ + Ĝ",
+                    "τ_null"
+                ],
                 "{kind:?}"
             );
             assert!(c.title.contains("classical law"), "{}", c.title);
@@ -279,7 +281,12 @@ mod tests {
             let mut moved = 0.0_f64;
             for s in &run.samples {
                 let sum: f64 = series.iter().map(|x| x.value(s)).sum();
-                assert!((sum - s.tau[j]).abs() <= 1e-9 * (1.0 + s.tau[j].abs()), "t = {}: {sum} against {}", s.t, s.tau[j]);
+                assert!(
+                    (sum - s.tau[j]).abs() <= 1e-9 * (1.0 + s.tau[j].abs()),
+                    "t = {}: {sum} against {}",
+                    s.t,
+                    s.tau[j]
+                );
                 moved = moved.max(series[0].value(s).abs());
             }
             assert!(moved > 0.1, "the spring term acts: {moved}");
@@ -439,10 +446,6 @@ mod tests {
             .collect();
         assert!(labels.contains(&"100".to_string()), "{labels:?}");
         let e = lines(PlotKind::Error, &run, View::SymLog(0.01));
-        assert!(
-            e.title.contains("symlog (linear ±0.01)"),
-            "{}",
-            e.title
-        );
+        assert!(e.title.contains("symlog (linear ±0.01)"), "{}", e.title);
     }
 }
