@@ -354,21 +354,29 @@ function sameJson(a, b) {
 // Every chart on screen keeps a readable drawing area: its canvas's data-plot-area (the plotting
 // area inside the title, the legend and the axes, CSS px, written by the page at each drawing)
 // at least PLOT_AREA_MIN px high. A projector's layout that squeezes a plot under a banner, a
-// second plot or a panel (or a legend of three rows) fails here.
+// second plot or a panel (or a legend of three rows) fails here. A canvas without a run to show
+// (a step whose setup diverges at once: "No run to show yet") has no plotting area ("none").
 const PLOT_AREA_MIN = 150;
 
 async function plotAreas(page, where) {
   const read = () => page.evaluate(() => [...document.querySelectorAll('canvas[data-plot], canvas[data-live]')]
     .filter((c) => c.dataset.plot !== 'arm' && c.dataset.live !== 'arm' && c.checkVisibility() && c.clientHeight > 0)
+    .filter((c) => c.dataset.plotArea !== 'none')
     .map((c) => ({ plot: c.dataset.plot || c.dataset.live, css: c.clientHeight, area: c.dataset.plotArea || null })));
   // The canvases are drawn again once the layout settles (a resize redraws): wait for that; a
   // wait that ends without it is not a pass, the areas read then are the verdict.
   await page.waitForFunction((min) => [...document.querySelectorAll('canvas[data-plot], canvas[data-live]')]
     .filter((c) => c.dataset.plot !== 'arm' && c.dataset.live !== 'arm' && c.checkVisibility() && c.clientHeight > 0)
-    .every((c) => c.dataset.plotArea && Number(c.dataset.plotArea.split(' ')[1]) >= min), PLOT_AREA_MIN, { timeout: 5000 }).catch(() => {});
+    .every((c) => {
+      if (c.dataset.plotArea === 'none') return true;
+      const h = Number((c.dataset.plotArea || '').split(' ')[1]);
+      return h >= min && h <= c.clientHeight;
+    }), PLOT_AREA_MIN, { timeout: 5000 }).catch(() => {});
   const areas = await read();
+  // The area lies inside its canvas: one larger than the canvas on screen was drawn for
+  // another layout, and does not count.
   return areas
-    .filter((a) => !(Number((a.area || '').split(' ')[1]) >= PLOT_AREA_MIN))
+    .filter((a) => { const h = Number((a.area || '').split(' ')[1]); return !(h >= PLOT_AREA_MIN && h <= a.css); })
     .map((a) => `${where}: plot ${a.plot}: drawing area ${a.area ?? 'not drawn'} px in a canvas ${a.css} px high`);
 }
 

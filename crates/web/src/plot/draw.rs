@@ -46,11 +46,14 @@ pub fn chart(
 }
 
 /// A canvas before any run: the plot's title and a note, so the page's shape stays readable.
+/// It has no plotting area: `data-plot-area="none"`.
 pub fn placeholder(
     canvas: web_sys::HtmlCanvasElement,
     title: &str,
     style: Style,
 ) -> Result<(), String> {
+    // As in `chart`: an attribute the browser refuses only fails the test that reads it.
+    let _ = canvas.set_attribute("data-plot-area", "none");
     on(canvas, |root| {
         let area = root
             .titled(title, style.caption(root, title))
