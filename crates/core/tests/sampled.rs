@@ -379,3 +379,31 @@ fn the_linear_model_of_the_sampled_loop() {
         );
     }
 }
+
+/// A sampled loop switched on mid-run ticks at once and then every `steps_per_tick` steps
+/// counted from that step (docs/model.md §13), not from the start of the run: the torque is
+/// held between ticks and changes only at them.
+#[wasm_bindgen_test(unsupported = test)]
+fn a_clock_restarted_mid_run_ticks_from_the_restart() {
+    let mut p = short(Scenario::Paper1, 0.1);
+    p.sim.record_every = 1;
+    let mut st = Stepper::new(&p).unwrap();
+    st.advance(3, External::None, |_| {}).unwrap();
+    p.controller.rate_hz = Some(1.0 / (10.0 * p.sim.dt));
+    assert_eq!(p.steps_per_tick(), Some(10));
+    st.set_params(&p).unwrap();
+    let mut taus = Vec::new();
+    st.advance(30, External::None, |s| taus.push(s.tau))
+        .unwrap();
+    assert_eq!(taus.len(), 30, "one sample per step");
+    // taus[i] is the torque at step 3 + i; the ticks are at steps 3, 13, 23.
+    let changes: Vec<u64> = (1..taus.len())
+        .filter(|&i| taus[i] != taus[i - 1])
+        .map(|i| 3 + i as u64)
+        .collect();
+    assert_eq!(
+        changes,
+        vec![13, 23],
+        "the held torque changes only at the ticks"
+    );
+}
