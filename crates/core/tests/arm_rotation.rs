@@ -466,3 +466,200 @@ fn without_a_torque_the_rotational_filter_stays_exactly_at_rest() {
         );
     }
 }
+
+/// The step response from rest of `m s'' + b s' + k s = k` (its final value 1) at `t`: the
+/// closed form of both the under- and the overdamped case.
+fn step_response(m: f64, b: f64, k: f64, t: f64) -> f64 {
+    let disc = b * b - 4.0 * m * k;
+    if disc > 0.0 {
+        let r = disc.sqrt() / (2.0 * m);
+        let (r1, r2) = (-b / (2.0 * m) + r, -b / (2.0 * m) - r);
+        1.0 + (r2 * (r1 * t).exp() - r1 * (r2 * t).exp()) / (r1 - r2)
+    } else {
+        let (sigma, wd) = (b / (2.0 * m), (-disc).sqrt() / (2.0 * m));
+        1.0 - (-sigma * t).exp() * ((wd * t).cos() + sigma / wd * (wd * t).sin())
+    }
+}
+
+/// Runs `p` and reads, at each of `times` (s, on the step grid), the joints `q`.
+fn joints_at(p: &ArmParams, times: &[f64]) -> Vec<Vec<f64>> {
+    let mut st = ArmStepper::new(p, None).unwrap();
+    let n = st.closed_loop().model().n();
+    let mut rows = Vec::new();
+    let mut k = 0u64;
+    times
+        .iter()
+        .map(|t| {
+            let at = (t / p.sim.dt).round() as u64;
+            st.advance(at - k, ArmExternal::None, &mut rows).unwrap();
+            rows.clear();
+            k = at;
+            st.state()[..n].to_vec()
+        })
+        .collect()
+}
+
+/// The tool's rotation from the held `R_d` (rad, world frame) at each of `times`.
+fn tool_turn_at(p: &ArmParams, times: &[f64]) -> Vec<[f64; 3]> {
+    let lp = ArmLoop::new(p, None).unwrap();
+    let model = lp.model();
+    let mut d = Data::new(model);
+    model.forward(&mut d, &PANDA_READY).unwrap();
+    let r_d = d.tool.e;
+    joints_at(p, times)
+        .iter()
+        .map(|q| {
+            model.forward(&mut d, q).unwrap();
+            log_small(&(d.tool.e * r_d.transpose()))
+        })
+        .collect()
+}
+
+#[wasm_bindgen_test(unsupported = test)]
+fn a_torque_step_turns_the_tool_as_the_rotational_filter_does() {
+    // (47) with a perfect model tracks Exp(-y_o) R_d, and y_o is the filter
+    // M_o y'' + B_o y' + K_o y = T per world axis (docs/model.md §18.6): after a torque step the
+    // tool's rotation vector is -T/K_o times the filter's step response, the closed form of
+    // M_o, B_o and K_o (two axes underdamped, one overdamped). Ignoring rot_mass or
+    // rot_damping changes the response by far more than the 1 % allowed.
+    let mut p = ArmParams::preset("panda-free").unwrap();
+    p.plant.payload_mass = 0.0;
+    p.trajectory.amplitude = [0.0; 3];
+    p.impedance.rot_mass = [0.05, 0.1, 0.08];
+    p.impedance.rot_damping = [0.8, 1.5, 3.0];
+    p.impedance.rot_stiffness = [10.0, 20.0, 15.0];
+    let torque = [0.3, -0.4, 0.3];
+    p.push.torque = torque;
+    p.push.start = 0.1;
+    p.push.duration = 10.0;
+    p.sim.duration = 1.0;
+    let after = [0.02, 0.05, 0.1, 0.15, 0.25, 0.4, 0.8];
+    let times: Vec<f64> = after.iter().map(|a| p.push.start + a).collect();
+    let seen = tool_turn_at(&p, &times);
+    let imp = &p.impedance;
+    for (i, a) in after.iter().enumerate() {
+        for ax in 0..3 {
+            let fin = -torque[ax] / imp.rot_stiffness[ax];
+            let want = fin
+                * step_response(
+                    imp.rot_mass[ax],
+                    imp.rot_damping[ax],
+                    imp.rot_stiffness[ax],
+                    *a,
+                );
+            eprintln!(
+                "{a} s after, axis {ax}: {} rad, the filter's {want}",
+                seen[i][ax]
+            );
+            assert!(
+                (seen[i][ax] - want).abs() < 0.01 * fin.abs(),
+                "{a} s after the step, axis {ax}: the tool turned {} rad, the filter's closed form {want}",
+                seen[i][ax]
+            );
+        }
+    }
+}
+
+#[wasm_bindgen_test(unsupported = test)]
+fn the_classical_rotational_damping_sets_the_decay_of_a_turn() {
+    // The classical law with a perfect model closes Lambda (Xdd - Jdot qd) = F (docs/model.md
+    // §19): strongly overdamped (B_o^2 >> K_o Lambda), the slow mode per rotational axis is
+    // B_o y' + K_o y = 0 whatever the arm's coupled inertia, so a turn released decays as
+    // exp(-K_o t / B_o) (within K_o Lambda / B_o^2: 1.4 % at most
+    // when last run). Doubling B_o halves the rate.
+    let mut p = classical_panda();
+    p.plant.payload_mass = 0.0;
+    p.trajectory.amplitude = [0.0; 3];
+    // The translational axes overdamped too, so that their slow modes do not mix in.
+    p.impedance.damping = [400.0; 3];
+    let k = [10.0, 20.0, 15.0];
+    p.impedance.rot_stiffness = k;
+    p.push.torque = [1.0, -1.5, 1.2];
+    p.push.start = 0.1;
+    p.push.duration = 1.0;
+    p.sim.duration = 2.5;
+    // The hand's own inertia about its axis is a few 1e-3 kg m^2: B_o = 60 puts a pole near
+    // -B_o / I = -3e4 1/s, inside RK4's stability region only for dt below about 9e-5 s (at
+    // the preset's 1e-3 the wrist chatters against its effort limit).
+    p.sim.dt = 5e-5;
+    p.sim.record_every = 20;
+    let release = p.push.start + p.push.duration;
+    let (t1, t2) = (release + 0.2, release + 1.2);
+    let mut rates = Vec::new();
+    for b in [30.0, 60.0] {
+        p.impedance.rot_damping = [b; 3];
+        let seen = tool_turn_at(&p, &[t1, t2]);
+        let rate: [f64; 3] = std::array::from_fn(|a| (seen[0][a] / seen[1][a]).ln() / (t2 - t1));
+        for a in 0..3 {
+            let want = k[a] / b;
+            eprintln!(
+                "B_o = {b}, axis {a}: decay rate {} 1/s, K_o/B_o = {want}",
+                rate[a]
+            );
+            assert!(
+                seen[0][a].abs() > 1e-3 && seen[0][a].signum() == seen[1][a].signum(),
+                "B_o = {b}, axis {a}: a turn that decays without oscillating: {seen:?}"
+            );
+            assert!(
+                (rate[a] - want).abs() < 0.03 * want,
+                "B_o = {b}, axis {a}: the turn decays at {} 1/s, K_o/B_o = {want}",
+                rate[a]
+            );
+        }
+        rates.push(rate);
+    }
+    for a in 0..3 {
+        let ratio = rates[0][a] / rates[1][a];
+        assert!(
+            (ratio - 2.0).abs() < 0.04,
+            "axis {a}: doubling B_o divides the rate by {ratio}, not 2"
+        );
+    }
+}
+
+#[wasm_bindgen_test(unsupported = test)]
+fn the_classical_null_damping_sets_the_null_space_response() {
+    // On the redundant Panda (pose task, n = 7, one null direction N with J N = 0) the
+    // classical law's posture torque acts alone along N: N^T (I - J^T J#^T) = N^T, so with the
+    // task held s = N^T (q - q0) obeys m_N s'' + d_null s' + k_null s = k_null delta, with
+    // m_N = N^T M N (docs/model.md §19). With the rest posture delta along N, s follows that
+    // closed form for d_null and for 2 d_null (within 2 % of delta: N and M move with q).
+    let mut p = classical_panda();
+    p.plant.payload_mass = 0.0;
+    p.trajectory.amplitude = [0.0; 3];
+    p.controller.null_stiffness = 10.0;
+    let lp = ArmLoop::new(&p, None).unwrap();
+    let (_, j, m) = task_inertia(lp.model(), lp.p_hat(), &PANDA_READY, 6);
+    // The null direction: (I - J+ J) e_k for the e_k it keeps most of, normalised.
+    let jp = j.transpose() * (&j * j.transpose()).try_inverse().unwrap();
+    let proj = DMatrix::<f64>::identity(7, 7) - &jp * &j;
+    let col = (0..7)
+        .max_by(|a, b| proj[(*a, *a)].total_cmp(&proj[(*b, *b)]))
+        .unwrap();
+    let nv = proj.column(col).normalize();
+    assert!((&j * &nv).norm() < 1e-12, "J N = {}", (&j * &nv).norm());
+    let m_n = (nv.transpose() * &m * &nv)[(0, 0)];
+    let delta = 0.05;
+    p.robot.q_rest = Some(
+        PANDA_READY
+            .iter()
+            .enumerate()
+            .map(|(i, q)| q + delta * nv[i])
+            .collect(),
+    );
+    p.sim.duration = 2.0;
+    let times = [0.05, 0.1, 0.2, 0.4, 0.7, 1.0, 1.5];
+    for d in [6.0, 12.0] {
+        p.controller.null_damping = d;
+        let qs = joints_at(&p, &times);
+        for (t, q) in times.iter().zip(&qs) {
+            let s: f64 = (0..7).map(|i| nv[i] * (q[i] - PANDA_READY[i])).sum();
+            let want = delta * step_response(m_n, d, p.controller.null_stiffness, *t);
+            eprintln!("d_null = {d}, t = {t}: s = {s}, closed form {want} (m_N = {m_n})");
+            assert!(
+                (s - want).abs() < 0.02 * delta,
+                "d_null = {d}, t = {t} s: s = {s} rad, the closed form of m_N = {m_n}: {want}"
+            );
+        }
+    }
+}
