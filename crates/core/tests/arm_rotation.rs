@@ -467,20 +467,6 @@ fn without_a_torque_the_rotational_filter_stays_exactly_at_rest() {
     }
 }
 
-/// The step response from rest of `m s'' + b s' + k s = k` (its final value 1) at `t`: the
-/// closed form of both the under- and the overdamped case.
-fn step_response(m: f64, b: f64, k: f64, t: f64) -> f64 {
-    let disc = b * b - 4.0 * m * k;
-    if disc > 0.0 {
-        let r = disc.sqrt() / (2.0 * m);
-        let (r1, r2) = (-b / (2.0 * m) + r, -b / (2.0 * m) - r);
-        1.0 + (r2 * (r1 * t).exp() - r1 * (r2 * t).exp()) / (r1 - r2)
-    } else {
-        let (sigma, wd) = (b / (2.0 * m), (-disc).sqrt() / (2.0 * m));
-        1.0 - (-sigma * t).exp() * ((wd * t).cos() + sigma / wd * (wd * t).sin())
-    }
-}
-
 /// Runs `p` and reads, at each of `times` (s, on the step grid), the joints `q`.
 fn joints_at(p: &ArmParams, times: &[f64]) -> Vec<Vec<f64>> {
     let mut st = ArmStepper::new(p, None).unwrap();
@@ -541,7 +527,7 @@ fn a_torque_step_turns_the_tool_as_the_rotational_filter_does() {
         for ax in 0..3 {
             let fin = -torque[ax] / imp.rot_stiffness[ax];
             let want = fin
-                * step_response(
+                * common::step_response(
                     imp.rot_mass[ax],
                     imp.rot_damping[ax],
                     imp.rot_stiffness[ax],
@@ -654,7 +640,7 @@ fn the_classical_null_damping_sets_the_null_space_response() {
         let qs = joints_at(&p, &times);
         for (t, q) in times.iter().zip(&qs) {
             let s: f64 = (0..7).map(|i| nv[i] * (q[i] - PANDA_READY[i])).sum();
-            let want = delta * step_response(m_n, d, p.controller.null_stiffness, *t);
+            let want = delta * common::step_response(m_n, d, p.controller.null_stiffness, *t);
             eprintln!("d_null = {d}, t = {t}: s = {s}, closed form {want} (m_N = {m_n})");
             assert!(
                 (s - want).abs() < 0.02 * delta,

@@ -6,6 +6,8 @@
 #[cfg(all(target_arch = "wasm32", feature = "browser-tests"))]
 wasm_bindgen_test::wasm_bindgen_test_configure!(run_in_browser);
 
+mod common;
+
 use std::sync::{Arc, Mutex};
 
 use impedance_core::arm::{base_width, simulate_arm, ArmLoop, ArmParams, ArmRun, ArmStepper};
@@ -112,8 +114,8 @@ fn the_torque_is_held_between_ticks_and_the_seed_decides_the_bits() {
     assert_eq!(a.columns.len(), base_width(n) + 5 * n);
 }
 
-/// What the law saw at one call: `t`, the measured `q` and `Fe`.
-type Seen = (f64, Vec<f64>, Vec<f64>);
+/// What the law saw at one call: `t`, the measured `q`, `Fe` and `T_e`.
+type Seen = (f64, Vec<f64>, Vec<f64>, [f64; 3]);
 
 /// A law that records what it observes, then runs the built-in (47).
 struct Spy {
@@ -124,7 +126,12 @@ struct Spy {
 impl Controller<Serial> for Spy {
     fn control(&self, obs: &Observation<'_, Serial>) -> Result<Command<Serial>, ControlError> {
         if let Ok(mut s) = self.seen.lock() {
-            s.push((obs.t, obs.q.as_slice().to_vec(), obs.fe.as_slice().to_vec()));
+            s.push((
+                obs.t,
+                obs.q.as_slice().to_vec(),
+                obs.fe.as_slice().to_vec(),
+                obs.pose.torque,
+            ));
         }
         self.inner.control(obs)
     }
@@ -132,6 +139,12 @@ impl Controller<Serial> for Spy {
 
 /// The run of `p` under the spy, and what it saw at the ticks.
 fn spied(p: &ArmParams) -> (Vec<Vec<f64>>, Vec<Seen>) {
+    let (rows, seen, _) = spied_states(p, &[]);
+    (rows, seen)
+}
+
+/// As [`spied`], with the ODE state at each step of `at` too.
+fn spied_states(p: &ArmParams, at: &[u64]) -> (Vec<Vec<f64>>, Vec<Seen>, Vec<Vec<f64>>) {
     let mut lp = ArmLoop::new(p, None).unwrap();
     let q0 = lp.initial_state()[..7].to_vec();
     let spy = Arc::new(Spy {
@@ -144,12 +157,19 @@ fn spied(p: &ArmParams) -> (Vec<Vec<f64>>, Vec<Seen>) {
     spy.seen.lock().unwrap().clear();
     let mut rows = Vec::new();
     let steps = (p.sim.duration / p.sim.dt).round() as u64;
-    st.advance(steps, impedance_core::arm::ArmExternal::None, &mut rows)
-        .unwrap();
+    let mut states = Vec::new();
+    let mut k = 0;
+    for &a in at.iter().chain([&steps]) {
+        st.advance(a - k, impedance_core::arm::ArmExternal::None, &mut rows)
+            .unwrap();
+        states.push(st.state().to_vec());
+        k = a;
+    }
+    states.pop();
     let width = rows.len() / steps as usize;
     let rows = rows.chunks(width).map(|r| r.to_vec()).collect();
     let seen = spy.seen.lock().unwrap().clone();
-    (rows, seen)
+    (rows, seen, states)
 }
 
 #[wasm_bindgen_test(unsupported = test)]
@@ -160,7 +180,7 @@ fn the_law_acts_on_the_measurement_of_delay_ticks_ago() {
     let (rows, seen) = spied(&p);
     assert_eq!(seen.len(), 50, "one call per tick");
     let mut moved = false;
-    for (j, (t, q, _)) in seen.iter().enumerate() {
+    for (j, (t, q, _, _)) in seen.iter().enumerate() {
         assert!((t - j as f64 * 1e-3).abs() < 1e-12, "tick {j} at t = {t}");
         // The true q of tick j - 2 (tick 0's for the first two): the rows' q at its step.
         let at = 10 * j.saturating_sub(2);
@@ -176,17 +196,32 @@ fn the_sensors_add_noise_of_the_given_deviation() {
     p.controller.rate_hz = Some(1000.0);
     p.sensor.position_noise = 1e-4;
     p.sensor.force_noise = 0.5;
+    p.sensor.torque_noise = 0.2;
     p.sensor.seed = 3;
+    // A torque on the tool all along: the wrist sensor measures it with its own noise.
+    let torque = [0.3, -0.2, 0.1];
+    p.push.torque = torque;
+    p.push.duration = 10.0;
     let (rows, seen) = spied(&p);
     let mut dq = Vec::new();
     let mut df = Vec::new();
+    let mut dt = Vec::new();
     let fe = 1 + 2 * 7 + 15;
-    for (j, (_, q, f)) in seen.iter().enumerate() {
+    for (j, (_, q, f, te)) in seen.iter().enumerate() {
         let row = &rows[10 * j];
         dq.extend((0..7).map(|i| q[i] - row[1 + i]));
         df.extend((0..3).map(|i| f[i] - row[fe + i]));
+        dt.extend((0..3).map(|i| te[i] - torque[i]));
     }
-    for (what, d, sigma) in [("q", &dq, 1e-4), ("fe", &df, 0.5)] {
+    // The torque channels' draws are independent of the force channels' (the same tick, the
+    // next three normals).
+    let n = df.len() as f64;
+    let corr = df.iter().zip(&dt).map(|(a, b)| a * b).sum::<f64>() / (n * 0.5 * 0.2);
+    assert!(
+        corr.abs() < 4.0 / n.sqrt(),
+        "force and torque noise correlate: {corr}"
+    );
+    for (what, d, sigma) in [("q", &dq, 1e-4), ("fe", &df, 0.5), ("te", &dt, 0.2)] {
         let n = d.len() as f64;
         let mean = d.iter().sum::<f64>() / n;
         let sd = (d.iter().map(|x| (x - mean) * (x - mean)).sum::<f64>() / n).sqrt();
@@ -211,10 +246,130 @@ fn noise_without_a_rate_and_a_rate_off_the_steps_are_named() {
     let e = p.validate().unwrap_err();
     assert!(e.to_string().contains("controller.rate_hz"), "{e}");
     let mut p = base(0.1);
+    p.sensor.torque_noise = 0.1;
+    match p.validate() {
+        Err(ParamError::NeedsSampledLoop { field, value }) => {
+            assert_eq!((field.as_str(), value), ("sensor.torque_noise", 0.1))
+        }
+        other => panic!("{other:?}"),
+    }
+    p.controller.rate_hz = Some(1000.0);
+    p.sensor.torque_noise = -0.1;
+    match p.validate() {
+        Err(ParamError::OutOfRange { field, value, .. }) => {
+            assert_eq!((field.as_str(), value), ("sensor.torque_noise", -0.1))
+        }
+        other => panic!("{other:?}"),
+    }
+    let mut p = base(0.1);
     p.controller.delay_ticks = 1;
     assert!(p
         .validate()
         .unwrap_err()
         .to_string()
         .contains("delay_ticks"));
+}
+
+/// `panda-free` at 1 kHz (ticks every 10 steps of 1e-4 s) with a torque push whose edges fall
+/// between ticks: on from 12.34 ms for 10.3 ms, to 22.64 ms.
+fn torque_between_ticks(delay: u32) -> ArmParams {
+    let mut p = base(0.035);
+    p.controller.rate_hz = Some(1000.0);
+    p.controller.delay_ticks = delay;
+    p.push.torque = [0.3, -0.4, 0.2];
+    p.push.start = 0.01234;
+    p.push.duration = 0.0103;
+    p
+}
+
+/// The rotational filter's `y_o` (docs/model.md §18.6) driven by the held torque `T` on
+/// `[on, off)`: `T/K_o` times the difference of the step responses, per axis.
+fn held_filter(p: &ArmParams, on: f64, off: f64, t: f64) -> [f64; 3] {
+    let imp = &p.impedance;
+    std::array::from_fn(|a| {
+        let (m, b, k) = (imp.rot_mass[a], imp.rot_damping[a], imp.rot_stiffness[a]);
+        let s = |x: f64| {
+            if x > 0.0 {
+                common::step_response(m, b, k, x)
+            } else {
+                0.0
+            }
+        };
+        p.push.torque[a] / k * (s(t - on) - s(t - off))
+    })
+}
+
+#[wasm_bindgen_test(unsupported = test)]
+fn the_measured_torque_is_held_from_tick_to_tick() {
+    // docs/model.md §18.8: the wrist sensor measures T_e at the ticks, and the law and the
+    // rotational filter act on that measurement until the next tick. The push starts at 12.34
+    // ms: the tick at 12 ms saw none, so until the tick at 13 ms the filter stays exactly at
+    // rest; it is driven by T on [13, 23) ms, the ticks that saw the push (its end at 22.64 ms
+    // is seen at 23 ms), as the closed form of the held torque says.
+    let p = torque_between_ticks(0);
+    let n = 7;
+    let (_, seen, states) = spied_states(&p, &[125, 130, 135, 228, 350]);
+    for (j, (t, _, _, te)) in seen.iter().enumerate() {
+        let want = if (13..23).contains(&j) {
+            p.push.torque
+        } else {
+            [0.0; 3]
+        };
+        assert_eq!(*te, want, "tick {j} at t = {t}: the law saw {te:?}");
+    }
+    let y_o = |s: &Vec<f64>| [s[2 * n + 8], s[2 * n + 9], s[2 * n + 10]];
+    assert_eq!(
+        y_o(&states[0]),
+        [0.0; 3],
+        "12.5 ms: no tick has seen the torque"
+    );
+    assert_eq!(
+        y_o(&states[1]),
+        [0.0; 3],
+        "13 ms: the tick is due, not yet taken"
+    );
+    for (s, t) in states[2..].iter().zip([0.0135, 0.0228, 0.035]) {
+        let want = held_filter(&p, 0.013, 0.023, t);
+        let got = y_o(s);
+        eprintln!("t = {t}: y_o = {got:?}, the held torque's {want:?}");
+        for a in 0..3 {
+            assert!(
+                (got[a] - want[a]).abs() < 1e-6 * want[a].abs(),
+                "t = {t} s, axis {a}: y_o = {} against the held torque's {}",
+                got[a],
+                want[a]
+            );
+        }
+    }
+}
+
+#[wasm_bindgen_test(unsupported = test)]
+fn a_delayed_torque_arrives_a_tick_later() {
+    // With one tick of delay the law acts on the previous tick's measurement: the torque
+    // first seen at 13 ms reaches the law and the filter at 14 ms, and the last at 23 ms.
+    let p = torque_between_ticks(1);
+    let n = 7;
+    let (_, seen, states) = spied_states(&p, &[138, 350]);
+    for (j, (t, _, _, te)) in seen.iter().enumerate() {
+        let want = if (14..24).contains(&j) {
+            p.push.torque
+        } else {
+            [0.0; 3]
+        };
+        assert_eq!(*te, want, "tick {j} at t = {t}: the law saw {te:?}");
+    }
+    assert_eq!(
+        &states[0][2 * n + 8..],
+        &[0.0; 6],
+        "13.8 ms: the delayed torque is not in yet"
+    );
+    let want = held_filter(&p, 0.014, 0.024, 0.035);
+    for a in 0..3 {
+        let got = states[1][2 * n + 8 + a];
+        assert!(
+            (got - want[a]).abs() < 1e-6 * want[a].abs(),
+            "axis {a}: y_o = {got} against the delayed held torque's {}",
+            want[a]
+        );
+    }
 }

@@ -621,19 +621,21 @@ impl ArmLoop {
         self.eval_with(t, s, ext, None, ds)
     }
 
-    /// One evaluation of the sampled loop between ticks (docs/model.md §13): the plant at the
-    /// true state under the last tick's held torque and `phi^_dot` ([`ArmLoop::out`]'s
-    /// command, which [`ArmLoop::control_at_tick`] set), the filter (14) driven by the held
-    /// measured force `fe_m`.
+    /// One evaluation of the sampled loop between ticks (docs/model.md §§13, 18.8): the plant
+    /// at the true state under the last tick's held torque and `phi^_dot` ([`ArmLoop::out`]'s
+    /// command, which [`ArmLoop::control_at_tick`] set) and the true external torque, the
+    /// filter (14) driven by the held measured force `fe_m` (N) and the rotational filter by
+    /// the held measured torque `te_m` (N m).
     pub fn eval_held(
         &mut self,
         t: f64,
         s: &[f64],
         ext: &ArmExternal,
         fe_m: [f64; 3],
+        te_m: [f64; 3],
         ds: &mut [f64],
     ) -> Result<(), ArmEvalError> {
-        self.eval_with(t, s, ext, Some(fe_m), ds)
+        self.eval_with(t, s, ext, Some((fe_m, te_m)), ds)
     }
 
     /// The kinematics of `q` along `qd` into the workspace: the tool's position, rotation,
@@ -685,8 +687,9 @@ impl ArmLoop {
         fe
     }
 
-    /// The torque on the tool at `t`, N m (world frame): the push's (docs/model.md §18.8).
-    fn torque(&self, t: f64) -> [f64; 3] {
+    /// The torque on the tool at `t`, N m (world frame): the push's (docs/model.md §18.8), what
+    /// a perfect wrist sensor reads.
+    pub fn torque(&self, t: f64) -> [f64; 3] {
         let push = &self.params.push;
         if t >= push.start && t < push.start + push.duration {
             push.torque
@@ -752,10 +755,10 @@ impl ArmLoop {
         [ydd, xt, xt_dot, xt_ddot]
     }
 
-    /// The sampled loop's tick (docs/model.md §13, step 2): the law from the measurement
-    /// `q_m`, `qd_m`, `fe_m` and the controller's own exact state of `s` (the filter's `y`,
-    /// `ydot`, the time and `phi^`). The command (its torque clamped) is left in
-    /// [`ArmLoop::out`] to be held until the next tick.
+    /// The sampled loop's tick (docs/model.md §13, step 2; §18.8): the law from the
+    /// measurement `q_m`, `qd_m`, `fe_m` (N), `te_m` (N m) and the controller's own exact state
+    /// of `s` (the filters' `y`, `ydot`, `y_o`, `y_o_dot`, the time and `phi^`). The command
+    /// (its torque clamped) is left in [`ArmLoop::out`] to be held until the next tick.
     pub fn control_at_tick(
         &mut self,
         t: f64,
@@ -763,6 +766,7 @@ impl ArmLoop {
         q_m: &[f64],
         qd_m: &[f64],
         fe_m: [f64; 3],
+        te_m: [f64; 3],
     ) -> Result<(), ArmEvalError> {
         let n = self.model.n();
         let rest = &s[2 * n..];
@@ -770,10 +774,8 @@ impl ArmLoop {
         let (p, rot, pdot, w) = self.kinematics(q_m, qd_m);
         let [_, xt, xt_dot, xt_ddot] = self.filter(&des, &rest[0..3], &rest[3..6], &fe_m);
         let phi = [rest[6], rest[7]];
-        // The torque is measured exactly (no noise is drawn for it, so the force channels'
-        // noise keeps its sequence), at the tick.
-        let te = self.torque(t);
-        let (_, rt) = self.rot_filter(&rest[8..11], &rest[11..14], &te);
+        // The measured torque, as the force (docs/model.md §18.8).
+        let (_, rt) = self.rot_filter(&rest[8..11], &rest[11..14], &te_m);
         let k = Kinematics { p, rot, pdot, w };
         self.run_law(
             t,
@@ -916,13 +918,13 @@ impl ArmLoop {
     }
 
     /// One evaluation at `t` of the state `s`: continuous (`held = None`: the law at this
-    /// stage) or between the sampled loop's ticks (`held = Some(fe_m)`).
+    /// stage) or between the sampled loop's ticks (`held = Some((fe_m, te_m))`).
     fn eval_with(
         &mut self,
         t: f64,
         s: &[f64],
         ext: &ArmExternal,
-        held: Option<[f64; 3]>,
+        held: Option<([f64; 3], [f64; 3])>,
         ds: &mut [f64],
     ) -> Result<(), ArmEvalError> {
         let n = self.model.n();
@@ -936,15 +938,20 @@ impl ArmLoop {
         let fe = self.environment(t, &p, &pdot, ext);
         let fe3 = [fe[0], fe[1], fe[2]];
         // (14), (15) per translational axis, driven by the force the controller measured.
-        let [ydd, xt, xt_dot, xt_ddot] = self.filter(&des, y, yd, held.as_ref().unwrap_or(&fe3));
+        let [ydd, xt, xt_dot, xt_ddot] =
+            self.filter(&des, y, yd, held.as_ref().map_or(&fe3, |h| &h.0));
         let mut e = [0.0; 3];
         for i in 0..3 {
             e[i] = xt[i] - p[i];
         }
-        // The rotational filter, driven by the true torque (also between the sampled loop's
-        // ticks: the torque is not held).
+        // The rotational filter, driven by the torque the controller measured; the plant by
+        // the true one.
         let te = self.torque(t);
-        let (yodd, rt) = self.rot_filter(&rest[8..11], &rest[11..14], &te);
+        let (yodd, rt) = self.rot_filter(
+            &rest[8..11],
+            &rest[11..14],
+            held.as_ref().map_or(&te, |h| &h.1),
+        );
         let torqued = te.iter().any(|v| *v != 0.0);
         self.jlin.copy_from_slice(&self.data.j[..3 * n]);
         if torqued {

@@ -278,9 +278,41 @@ pub struct ArmParams {
     pub trajectory: ArmTrajectoryParams,
     /// Step and duration.
     pub sim: ArmSimParams,
-    /// The sensors' noise in the sampled loop (docs/model.md §13).
+    /// The sensors' noise in the sampled loop (docs/model.md §§13, 18.8).
     #[serde(default)]
-    pub sensor: SensorParams,
+    pub sensor: ArmSensorParams,
+}
+
+/// `sensor`: the sampled loop's sensors of a URDF arm (docs/model.md §§13, 18.8): the planar
+/// arm's [`SensorParams`] and the wrist sensor's torque channels. Standard deviations of the
+/// white noise added to each measurement at each tick, drawn from SplitMix64 seeded with `seed`.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ArmSensorParams {
+    /// Encoder noise on `q`, rad (m on a prismatic joint).
+    pub position_noise: f64,
+    /// Noise on `qd`, rad/s (m/s).
+    pub velocity_noise: f64,
+    /// Force-sensor noise on each axis of `Fe`, N.
+    pub force_noise: f64,
+    /// Torque-sensor noise on each axis of `T_e`, N m (a document without it: 0).
+    #[serde(default)]
+    pub torque_noise: f64,
+    /// Seed of the noise generator.
+    pub seed: u64,
+}
+
+impl Default for ArmSensorParams {
+    fn default() -> Self {
+        let s = SensorParams::default();
+        ArmSensorParams {
+            position_noise: s.position_noise,
+            velocity_noise: s.velocity_noise,
+            force_noise: s.force_noise,
+            torque_noise: 0.0,
+            seed: s.seed,
+        }
+    }
 }
 
 /// The Panda's start and rest posture in the presets (Franka's "ready" pose), rad.
@@ -369,7 +401,7 @@ impl ArmParams {
                 dt: 1e-3,
                 record_every: 1,
             },
-            sensor: SensorParams::default(),
+            sensor: ArmSensorParams::default(),
         };
         match name {
             "panda-free" => {}
@@ -554,12 +586,26 @@ impl ArmParams {
     /// docs/model.md §13 as for the planar arm: the control period is a whole number of steps
     /// (within a relative 1e-9); noise and delay need a sampled loop.
     fn validate_sampling(&self) -> Result<(), ParamError> {
+        let s = &self.sensor;
+        let planar = SensorParams {
+            position_noise: s.position_noise,
+            velocity_noise: s.velocity_noise,
+            force_noise: s.force_noise,
+            seed: s.seed,
+        };
         crate::params::validate_sampling(
             self.controller.rate_hz,
             self.sim.dt,
-            &self.sensor,
+            &planar,
             self.controller.delay_ticks,
-        )
+        )?;
+        if self.controller.rate_hz.is_none() && s.torque_noise != 0.0 {
+            return Err(ParamError::NeedsSampledLoop {
+                field: "sensor.torque_noise".into(),
+                value: s.torque_noise,
+            });
+        }
+        Ok(())
     }
 }
 
@@ -881,6 +927,12 @@ pub const ARM_SPECS: &[ArmSpec] = &[
         unit: "N",
         range: r(0.0, 1e4),
         description: "standard deviation of the force-sensor noise on each axis (sampled loop)",
+    },
+    ArmSpec {
+        path: "sensor.torque_noise",
+        unit: "N m",
+        range: r(0.0, 1e3),
+        description: "standard deviation of the wrist sensor's torque noise on each axis (sampled loop)",
     },
     ArmSpec {
         path: "sensor.seed",

@@ -5,10 +5,11 @@
 //!
 //! With `controller.rate_hz` the loop is sampled (docs/model.md §13, as for the planar arm): at
 //! the ticks `k = 0, k_c, 2 k_c, ...`, before the step (and before a sample at that step), the
-//! sensors measure the true `q`, `qd` and `Fe` with noise (`2 n + 3` standard normals per tick,
-//! in the order `q1..qn, qd1..qdn, fe1..fe3`, whatever the sigmas), the measurement joins the
-//! history, and the law acts on that of `delay_ticks` ticks ago (tick 0's while there is none);
-//! its clamped torque, `phi^_dot` and the measured force are held until the next tick.
+//! sensors measure the true `q`, `qd`, `Fe` and `T_e` with noise (`2 n + 6` standard normals
+//! per tick, in the order `q1..qn, qd1..qdn, fe1..fe3, te1..te3`, whatever the sigmas;
+//! docs/model.md §18.8), the measurement joins the history, and the law acts on that of
+//! `delay_ticks` ticks ago (tick 0's while there is none); its clamped torque, `phi^_dot`, the
+//! measured force and the measured torque are held until the next tick.
 
 use std::collections::VecDeque;
 
@@ -23,12 +24,12 @@ use crate::noise::SplitMix64;
 struct Sampled {
     steps_per_tick: u64,
     delay: usize,
-    sigma: [f64; 3],
+    sigma: [f64; 4],
     rng: SplitMix64,
-    /// Measurements `[q (n), qd (n), fe (3)]`, the newest last, at most `delay + 1`.
+    /// Measurements `[q (n), qd (n), fe (3), te (3)]`, the newest last, at most `delay + 1`.
     history: VecDeque<Vec<f64>>,
-    /// The measured force held since the last tick, and that tick's step.
-    held: Option<(u64, [f64; 3])>,
+    /// The measured force and torque held since the last tick, and that tick's step.
+    held: Option<(u64, Held)>,
 }
 
 impl Sampled {
@@ -38,22 +39,28 @@ impl Sampled {
         Sampled {
             steps_per_tick,
             delay,
-            sigma: [s.position_noise, s.velocity_noise, s.force_noise],
+            sigma: [
+                s.position_noise,
+                s.velocity_noise,
+                s.force_noise,
+                s.torque_noise,
+            ],
             rng: SplitMix64::new(s.seed),
             history: VecDeque::with_capacity(delay + 1),
             held: None,
         }
     }
 
-    /// Step 1 of docs/model.md §13: the true `q`, `qd` (the first `2 n` of `s`) and `fe` with
-    /// fresh noise, appended to the history; the measurement the law acts on is the front.
-    fn measure(&mut self, s: &[f64], n: usize, fe: [f64; 3]) -> &[f64] {
-        let [sq, sqd, sf] = self.sigma;
+    /// Step 1 of docs/model.md §13 (§18.8): the true `q`, `qd` (the first `2 n` of `s`), `fe`
+    /// and `te` with fresh noise, appended to the history; the measurement the law acts on is
+    /// the front.
+    fn measure(&mut self, s: &[f64], n: usize, fe: [f64; 3], te: [f64; 3]) -> &[f64] {
+        let [sq, sqd, sf, st] = self.sigma;
         // The oldest buffer is reused once the history is full: no allocation after that.
         let mut m = if self.history.len() > self.delay {
             self.history.pop_front().unwrap_or_default()
         } else {
-            Vec::with_capacity(2 * n + 3)
+            Vec::with_capacity(2 * n + 6)
         };
         m.clear();
         for i in 0..n {
@@ -65,11 +72,17 @@ impl Sampled {
         for f in fe {
             m.push(f + sf * self.rng.normal());
         }
+        for x in te {
+            m.push(x + st * self.rng.normal());
+        }
         self.history.push_back(m);
         // The front is tick k - delay once the history is full, tick 0's before that.
         self.history.front().map_or(&[], |v| v.as_slice())
     }
 }
+
+/// The sampled loop's held measurement: the force (N) and the torque (N m) on the tool.
+type Held = ([f64; 3], [f64; 3]);
 
 /// Above this joint speed (rad/s or m/s) the run has diverged.
 pub const DIVERGED_SPEED: f64 = 1e4;
@@ -154,7 +167,7 @@ impl ArmStepper {
         let held = self.held(&ext).map_err(|e| self.error(e, t))?;
         let mut k1 = std::mem::take(&mut self.ks[0]);
         let r = match held {
-            Some(fe_m) => self.lp.eval_held(t, &self.s, &ext, fe_m, &mut k1),
+            Some((fe_m, te_m)) => self.lp.eval_held(t, &self.s, &ext, fe_m, te_m, &mut k1),
             None => self.lp.eval(t, &self.s, &ext, &mut k1),
         };
         self.ks[0] = k1;
@@ -163,9 +176,10 @@ impl ArmStepper {
         Ok(())
     }
 
-    /// The sampled loop's held measured force at the current step, running the tick when one
-    /// is due (the law's command is left in the loop's outputs); `None` for the continuous loop.
-    fn held(&mut self, ext: &ArmExternal) -> Result<Option<[f64; 3]>, ArmEvalError> {
+    /// The sampled loop's held measured force and torque at the current step, running the tick
+    /// when one is due (the law's command is left in the loop's outputs); `None` for the
+    /// continuous loop.
+    fn held(&mut self, ext: &ArmExternal) -> Result<Option<Held>, ArmEvalError> {
         let k = self.k;
         let t = self.time();
         let n = self.lp.model().n();
@@ -173,19 +187,18 @@ impl ArmStepper {
             return Ok(None);
         };
         match sm.held {
-            Some((at, fe_m)) if at == k || !k.is_multiple_of(sm.steps_per_tick) => {
-                return Ok(Some(fe_m))
-            }
+            Some((at, h)) if at == k || !k.is_multiple_of(sm.steps_per_tick) => return Ok(Some(h)),
             _ => {}
         }
         let fe = self.lp.sense(t, &self.s, ext);
-        let m = sm.measure(&self.s, n, fe);
+        let te = self.lp.torque(t);
+        let m = sm.measure(&self.s, n, fe, te);
         let (q_m, rest) = m.split_at(n);
-        let (qd_m, fe_m) = rest.split_at(n);
-        let fe_m = [fe_m[0], fe_m[1], fe_m[2]];
-        self.lp.control_at_tick(t, &self.s, q_m, qd_m, fe_m)?;
-        sm.held = Some((k, fe_m));
-        Ok(Some(fe_m))
+        let (qd_m, w) = rest.split_at(n);
+        let h = ([w[0], w[1], w[2]], [w[3], w[4], w[5]]);
+        self.lp.control_at_tick(t, &self.s, q_m, qd_m, h.0, h.1)?;
+        sm.held = Some((k, h));
+        Ok(Some(h))
     }
 
     /// Advances by `steps` RK4 steps with the external force `ext` (at every stage), appending
@@ -213,8 +226,8 @@ impl ArmStepper {
             let t = self.time();
             match self.held(ext).map_err(|e| self.error(e, t))? {
                 None => self.rk4_step(rows, |lp, t, x, k| lp.eval(t, x, ext, k))?,
-                Some(fe_m) => {
-                    self.rk4_step(rows, |lp, t, x, k| lp.eval_held(t, x, ext, fe_m, k))?
+                Some((fe_m, te_m)) => {
+                    self.rk4_step(rows, |lp, t, x, k| lp.eval_held(t, x, ext, fe_m, te_m, k))?
                 }
             }
         }

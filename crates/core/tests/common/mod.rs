@@ -222,3 +222,17 @@ pub fn central_difference_errors(seen: &[(f64, DVector<f64>, DVector<f64>)]) -> 
     };
     (worst(1), worst(2), scale)
 }
+
+/// The step response from rest of `m s'' + b s' + k s = k` (its final value 1) at `t`: the
+/// closed form of both the under- and the overdamped case.
+pub fn step_response(m: f64, b: f64, k: f64, t: f64) -> f64 {
+    let disc = b * b - 4.0 * m * k;
+    if disc > 0.0 {
+        let r = disc.sqrt() / (2.0 * m);
+        let (r1, r2) = (-b / (2.0 * m) + r, -b / (2.0 * m) - r);
+        1.0 + (r2 * (r1 * t).exp() - r1 * (r2 * t).exp()) / (r1 - r2)
+    } else {
+        let (sigma, wd) = (b / (2.0 * m), (-disc).sqrt() / (2.0 * m));
+        1.0 - (-sigma * t).exp() * ((wd * t).cos() + sigma / wd * (wd * t).sin())
+    }
+}
