@@ -409,3 +409,155 @@ fn bad_specs_are_errors_that_name_them() {
         assert_error(&cli(&all), needles);
     }
 }
+
+/// A CSV's columns by name: the header's names and the rows' numbers.
+fn numbers(csv: &str) -> (Vec<String>, Vec<Vec<f64>>) {
+    let mut lines = csv.lines();
+    let header = lines.next().unwrap().split(',').map(String::from).collect();
+    let rows = lines
+        .map(|l| l.split(',').map(|v| v.parse().unwrap()).collect())
+        .collect();
+    (header, rows)
+}
+
+#[test]
+fn an_arms_envelope_is_min_mean_max_of_its_runs_alone() {
+    // `panda-table` (a table under the tool, normal (0, 0, -1)) as a Monte Carlo of 3 runs:
+    // each run recomputed alone by `run` with its drawn values, the envelope's x1, x2, x3 and
+    // fn (the force along the table's unit normal, n . Fe) at every sample time are their min,
+    // their mean (the sum in run order over 3) and their max, to the bit.
+    let dir = tempfile::tempdir().unwrap();
+    let env = dir.path().join("env.csv");
+    let base = [
+        "-s",
+        "panda-table",
+        "--set",
+        "sim.duration=0.4",
+        "--set",
+        "sim.record_every=10",
+    ];
+    let mut args = vec![
+        "sweep",
+        "--runs",
+        "3",
+        "--seed",
+        "5",
+        "--sample",
+        "wall.stiffness=uniform:2000:8000",
+        "--sample",
+        "plant.payload_mass=uniform:0:2",
+        "--envelope",
+        env.to_str().unwrap(),
+    ];
+    args.extend_from_slice(&base);
+    let rows = table(&ok(&cli(&args)));
+    assert_eq!(rows.len(), 3);
+    let runs: Vec<(Vec<String>, Vec<Vec<f64>>)> = rows
+        .iter()
+        .map(|row| {
+            assert_eq!(field(row, "error"), "", "{row:?}");
+            let mut a = vec!["run"];
+            a.extend_from_slice(&base);
+            let sets = [
+                format!("wall.stiffness={}", field(row, "wall.stiffness")),
+                format!("plant.payload_mass={}", field(row, "plant.payload_mass")),
+            ];
+            for s in &sets {
+                a.extend(["--set", s.as_str()]);
+            }
+            a.extend(["--csv", "-"]);
+            numbers(&ok(&cli(&a)))
+        })
+        .collect();
+    let (header, env_rows) = numbers(&fs::read_to_string(&env).unwrap());
+    assert_eq!(
+        header.join(","),
+        "t,x1_min,x1_mean,x1_max,x2_min,x2_mean,x2_max,x3_min,x3_mean,x3_max,fn_min,fn_mean,fn_max"
+    );
+    // 0.4 s recorded every 10 steps of 1 ms: 41 samples.
+    assert_eq!(env_rows.len(), 41);
+    let col = |h: &[String], name: &str| h.iter().position(|c| c == name).unwrap();
+    let mut pressed = false;
+    for (k, er) in env_rows.iter().enumerate() {
+        let at = |r: &(Vec<String>, Vec<Vec<f64>>), name: &str| r.1[k][col(&r.0, name)];
+        for r in &runs {
+            assert_eq!(at(r, "t"), er[0], "sample {k}: the times");
+        }
+        let quantities: [Box<dyn Fn(&(Vec<String>, Vec<Vec<f64>>)) -> f64>; 4] = [
+            Box::new(|r| at(r, "x1")),
+            Box::new(|r| at(r, "x2")),
+            Box::new(|r| at(r, "x3")),
+            // n = (0, 0, -1) as the core normalises it, dotted with Fe.
+            Box::new(|r| 0.0 * at(r, "fe1") + 0.0 * at(r, "fe2") + -1.0 * at(r, "fe3")),
+        ];
+        for (c, q) in quantities.iter().enumerate() {
+            let v: Vec<f64> = runs.iter().map(q).collect();
+            let want = [
+                v[0].min(v[1]).min(v[2]),
+                (v[0] + v[1] + v[2]) / 3.0,
+                v[0].max(v[1]).max(v[2]),
+            ];
+            assert_eq!(
+                &er[1 + 3 * c..4 + 3 * c],
+                &want,
+                "sample {k}, {}: the envelope against the three runs {v:?}",
+                header[1 + 3 * c]
+            );
+        }
+        pressed |= er[11] > 5.0;
+    }
+    assert!(
+        pressed,
+        "the tool never pressed on the table: the force proves nothing"
+    );
+    // Its PNG: one panel per quantity (50 px of title, 420 px a panel), each with its band and
+    // mean (blue, the only blue of the figure but the legend's swatches) across most of the
+    // time axis.
+    let png = env.with_extension("png");
+    let f = common::assert_png(&png);
+    assert_eq!((f.width, f.height), (1400, 50 + 4 * 420));
+    for p in 0..4 {
+        let rows = 50 + 420 * p..50 + 420 * (p + 1);
+        let blue = |x: usize| {
+            rows.clone().any(|y| {
+                let c = f.rgb[y * f.width + x];
+                i32::from(c[2]) > i32::from(c[0]) + 40
+            })
+        };
+        let span = (0..f.width).filter(|&x| blue(x)).count() as f64 / f.width as f64;
+        assert!(
+            span > 0.6,
+            "panel {p}: the band and mean span {span:.2} of the width"
+        );
+    }
+    // Without a wall the fourth column is the force's size, and a grid has no envelope.
+    let rows_csv = dir.path().join("rows.csv");
+    let free = [
+        "sweep",
+        "-s",
+        "panda-free",
+        "--set",
+        "sim.duration=0.1",
+        "--out",
+        rows_csv.to_str().unwrap(),
+    ];
+    let mut args = free.to_vec();
+    args.extend([
+        "--runs",
+        "2",
+        "--sample",
+        "controller.gamma=uniform:20:40",
+        "--envelope",
+        "-",
+    ]);
+    let text = ok(&cli(&args));
+    assert!(text.starts_with("t,x1_min,"), "{text}");
+    assert!(text
+        .lines()
+        .next()
+        .unwrap()
+        .ends_with(",x3_max,fe_abs_min,fe_abs_mean,fe_abs_max"));
+    let mut args = free.to_vec();
+    args.extend(["--grid", "controller.gamma=20:40:2", "--envelope", "e.csv"]);
+    assert_error(&cli(&args), &["--envelope is for Monte Carlo"]);
+}

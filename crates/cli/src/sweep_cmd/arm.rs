@@ -1,23 +1,22 @@
 //! `impedance-lab sweep` over a URDF arm's parameters (docs/model.md §§17, 18): the command line
-//! into a plan, the core's [`ArmSweep`] on rayon threads, one CSV row per run.
+//! into a plan, the core's [`ArmSweep`] on rayon threads, one CSV row per run; for a Monte Carlo
+//! sweep, `--envelope` writes the min, mean and max over the runs of the tool's x, y, z and the
+//! contact force per sample time (the core's [`impedance_core::sweep::Envelope`]) with its PNG.
 
 use std::process::ExitCode;
 
 use anyhow::{bail, Context, Result};
-use impedance_core::arm::ArmSweep;
+use impedance_core::arm::{arm_trace, ArmSweep, ArmTracePoint};
 use impedance_core::sweep::{Axis, Draw, Plan, Shard};
 use rayon::prelude::*;
 
-use super::charts::{figure_png, MetricFigure};
-use super::{Cell, SweepArgs};
+use super::charts::{envelope_figure, figure_png, EnvelopePanel, MetricFigure};
+use super::{check_png_path, envelope_png_path, Cell, SweepArgs, TRACES_DRAWN};
 use crate::arm_cmd;
 use crate::output::write_out;
 
 /// The sweep of a URDF arm.
 pub fn sweep(args: &SweepArgs) -> Result<ExitCode> {
-    if args.envelope.is_some() {
-        bail!("--envelope is the planar arm's; a URDF arm's sweep writes its CSV and --png");
-    }
     let axes = args
         .grid
         .iter()
@@ -41,10 +40,25 @@ pub fn sweep(args: &SweepArgs) -> Result<ExitCode> {
         Some(s) => Shard::parse(s).context("--shard")?,
         None => Shard::ALL,
     };
-    if let Some(png) = &args.png {
-        if png.extension().and_then(|e| e.to_str()) != Some("png") {
-            bail!("--png {}: the file name must end in .png", png.display());
+    if args.envelope.is_some() {
+        if shard != Shard::ALL {
+            bail!("--envelope draws the whole sweep: run it without --shard (or on one machine)");
         }
+        if !matches!(plan, Plan::MonteCarlo { .. }) {
+            bail!("--envelope is for Monte Carlo sweeps (--runs with --sample)");
+        }
+        if let Some(p) = plan.paths().iter().find(|p| p.starts_with("sim.")) {
+            bail!("--envelope needs runs with the same sample times: `{p}` varies them");
+        }
+        if args.out == "-" && args.envelope.as_deref() == Some("-") {
+            bail!("only one of --out and --envelope can be `-` (stdout)");
+        }
+        if let Some(p) = envelope_png_path(args) {
+            check_png_path(&p, "--envelope-png")?;
+        }
+    }
+    if let Some(png) = &args.png {
+        check_png_path(png, "--png")?;
         if shard != Shard::ALL {
             bail!("--png draws the whole sweep: run it without --shard (or on one machine)");
         }
@@ -67,7 +81,33 @@ pub fn sweep(args: &SweepArgs) -> Result<ExitCode> {
     )
     .context("the sweep")?;
     let indices: Vec<u64> = shard.indices(sw.len()).collect();
-    let rows: Vec<String> = indices.par_iter().map(|&k| sw.row(k)).collect();
+    let want_envelope = args.envelope.is_some();
+    let done: Vec<(String, Option<Vec<ArmTracePoint>>)> = indices
+        .par_iter()
+        .map(|&k| {
+            let mut kept = None;
+            let row = sw.row_with(k, |r| {
+                if want_envelope {
+                    kept = Some(arm_trace(r));
+                }
+            });
+            (row, kept)
+        })
+        .collect();
+    // The envelope adds the runs in run order, so that its means have the same bits however
+    // the threads ran.
+    let mut envelope = sw.envelope();
+    let mut traces = Vec::new();
+    let mut rows = Vec::with_capacity(done.len());
+    for (row, kept) in done {
+        if let Some(t) = kept {
+            envelope.add_rows(&t);
+            if traces.len() < TRACES_DRAWN {
+                traces.push(t);
+            }
+        }
+        rows.push(row);
+    }
     let header = sw.header();
     if let Some(png) = &args.png {
         let cells = metric_cells(&header, &rows, &args.metric)?;
@@ -88,7 +128,50 @@ pub fn sweep(args: &SweepArgs) -> Result<ExitCode> {
         text.push_str(&r);
     }
     write_out(&args.out, &text)?;
+    if let Some(dest) = &args.envelope {
+        write_out(dest, &envelope.to_csv())?;
+        if let Some(png) = envelope_png_path(args) {
+            let nominal = sw.nominal().ok().map(|r| arm_trace(&r));
+            envelope_figure(
+                &png,
+                &format!(
+                    "Envelope of {} Monte Carlo runs ({}; sampled: {})",
+                    envelope.runs(),
+                    base.scenario,
+                    sw.paths().join(", ")
+                ),
+                &envelope,
+                &arm_panels(envelope.names().last().map(String::as_str) == Some("fn")),
+                &traces,
+                nominal.as_deref(),
+            )
+            .with_context(|| format!("--envelope-png {}", png.display()))?;
+            eprintln!("wrote {}", png.display());
+        }
+    }
     Ok(ExitCode::SUCCESS)
+}
+
+/// The envelope figure's panels of an arm: the tool's x, y and z, and the force along the
+/// wall's normal (`wall`) or the force's size.
+fn arm_panels(wall: bool) -> [EnvelopePanel; 4] {
+    let panel = |column, name, unit, what| EnvelopePanel {
+        column,
+        name,
+        unit,
+        what,
+        zoom: None,
+    };
+    [
+        panel(0, "x1", "x (m)", "tool x"),
+        panel(1, "x2", "y (m)", "tool y"),
+        panel(2, "x3", "z (m)", "tool z"),
+        if wall {
+            panel(3, "fn", "Fn (N)", "force along the wall's normal")
+        } else {
+            panel(3, "fe_abs", "|Fe| (N)", "the force's size")
+        },
+    ]
 }
 
 /// The unit of an arm's metric column, from its name.

@@ -282,6 +282,22 @@ fn histogram(path: &Path, fig: &MetricFigure, cells: &[Cell]) -> Result<()> {
 /// runs differ by far less than the transient's size.
 const ZOOM_FROM: f64 = 0.3;
 
+/// One panel of an envelope figure: its column (an index into the envelope's names), the
+/// column's name, the axis label with its unit, what it is, and the time (s) from which it
+/// zooms in (`None`: the whole run).
+pub struct EnvelopePanel {
+    /// The column, an index into [`Envelope::names`].
+    pub column: usize,
+    /// The column's name, as in the CSV.
+    pub name: &'static str,
+    /// The axis label with its unit.
+    pub unit: &'static str,
+    /// What it is.
+    pub what: &'static str,
+    /// From this time on only, s.
+    pub zoom: Option<f64>,
+}
+
 /// The envelope of a Monte Carlo sweep: x1, x2 and fe1 over time, the min-max band, the mean,
 /// the first runs as thin lines and the base setup dashed; x1 and fe1 again from
 /// [`ZOOM_FROM`] on, where their spread is visible.
@@ -292,24 +308,59 @@ pub fn envelope_png(
     traces: &[Vec<TracePoint>],
     nominal: Option<&Run>,
 ) -> Result<()> {
-    let names = [
-        (0, "x1", "X1 (m)", "end-effector x", None),
-        (0, "x1", "X1 (m)", "end-effector x", Some(ZOOM_FROM)),
-        (1, "x2", "X2 (m)", "end-effector y", None),
-        (2, "fe1", "Fe1 (N)", "contact force", None),
-        (2, "fe1", "Fe1 (N)", "contact force", Some(ZOOM_FROM)),
+    let panel = |column, name, unit, what, zoom| EnvelopePanel {
+        column,
+        name,
+        unit,
+        what,
+        zoom,
+    };
+    let panels = [
+        panel(0, "x1", "X1 (m)", "end-effector x", None),
+        panel(0, "x1", "X1 (m)", "end-effector x", Some(ZOOM_FROM)),
+        panel(1, "x2", "X2 (m)", "end-effector y", None),
+        panel(2, "fe1", "Fe1 (N)", "contact force", None),
+        panel(2, "fe1", "Fe1 (N)", "contact force", Some(ZOOM_FROM)),
     ];
+    let nominal = nominal.map(impedance_core::sweep::trace);
+    envelope_figure(
+        path,
+        &format!(
+            "Envelope of {} Monte Carlo runs ({}; sampled: {})",
+            env.runs(),
+            sweep.base().scenario.name(),
+            sweep.paths().join(", ")
+        ),
+        env,
+        &panels,
+        traces,
+        nominal.as_deref(),
+    )
+}
+
+/// An envelope figure of any arm: per panel the min-max band of its column over the runs, the
+/// mean, the first runs (`traces`, rows `[t, one value per column]`) as thin lines and the base
+/// setup (`nominal`, rows of the same shape) dashed.
+pub fn envelope_figure<R: AsRef<[f64]>>(
+    path: &Path,
+    title: &str,
+    env: &Envelope,
+    panels: &[EnvelopePanel],
+    traces: &[Vec<R>],
+    nominal: Option<&[R]>,
+) -> Result<()> {
     let end = env.times().last().copied().unwrap_or(1.0);
-    let mut panels = Vec::new();
-    for &(c, name, unit, what, zoom) in &names {
+    let mut charts = Vec::new();
+    for p in panels {
+        let c = p.column;
         let mut panel = Chart::over_time(
-            match zoom {
-                None => format!("{what} {name}: {} runs", env.runs()),
-                Some(t0) => format!("{what} {name} from t = {t0} s (zoom)"),
+            match p.zoom {
+                None => format!("{} {}: {} runs", p.what, p.name, env.runs()),
+                Some(t0) => format!("{} {} from t = {t0} s (zoom)", p.what, p.name),
             },
-            unit.to_string(),
+            p.unit.to_string(),
         );
-        if let Some(t0) = zoom {
+        if let Some(t0) = p.zoom {
             panel.x_range = Some((t0, end));
         }
         panel.bands.push(Band {
@@ -333,7 +384,9 @@ pub fn envelope_png(
                 Line::solid(
                     label,
                     palette::GREY,
-                    t.iter().map(|p| (p[0], p[c + 1])).collect(),
+                    t.iter()
+                        .map(|r| (r.as_ref()[0], r.as_ref()[c + 1]))
+                        .collect(),
                 )
                 .width(1.0)
                 .alpha(0.7),
@@ -347,25 +400,15 @@ pub fn envelope_png(
                 .collect(),
         ));
         if let Some(run) = nominal {
-            let pick = |s: &impedance_core::Sample| [s.x[0], s.x[1], s.fe[0]][c];
             panel.lines.push(Line::dashed(
                 "base setup",
                 palette::BLACK,
-                run.samples.iter().map(|s| (s.t, pick(s))).collect(),
+                run.iter()
+                    .map(|r| (r.as_ref()[0], r.as_ref()[c + 1]))
+                    .collect(),
             ));
         }
-        panels.push(panel);
+        charts.push(panel);
     }
-    figure(
-        path,
-        &format!(
-            "Envelope of {} Monte Carlo runs ({}; sampled: {})",
-            env.runs(),
-            sweep.base().scenario.name(),
-            sweep.paths().join(", ")
-        ),
-        &panels,
-        1400,
-        420,
-    )
+    figure(path, title, &charts, 1400, 420)
 }

@@ -34,7 +34,7 @@ pub use merge_cmd::merge;
 /// a small share of the chunk, small enough that a chunk's rows (and traces) stay few.
 const RUNS_PER_THREAD_PER_CHUNK: usize = 32;
 /// How many runs' traces the envelope figure draws as thin lines.
-const TRACES_DRAWN: usize = 30;
+pub(super) const TRACES_DRAWN: usize = 30;
 
 /// The options of `impedance-lab sweep` (without its `merge` subcommand).
 #[derive(Debug, clap::Args)]
@@ -229,14 +229,14 @@ fn check_figures(args: &SweepArgs, sweep: &Sweep, shard: Shard) -> Result<Option
     Ok(args.png.is_some().then_some(metric))
 }
 
-fn check_png_path(p: &Path, flag: &str) -> Result<()> {
+pub(super) fn check_png_path(p: &Path, flag: &str) -> Result<()> {
     if p.extension().and_then(|e| e.to_str()) != Some("png") {
         bail!("{flag} {}: the file name must end in .png", p.display());
     }
     Ok(())
 }
 
-fn envelope_png_path(args: &SweepArgs) -> Option<PathBuf> {
+pub(super) fn envelope_png_path(args: &SweepArgs) -> Option<PathBuf> {
     match (&args.envelope_png, &args.envelope) {
         (Some(p), _) => Some(p.clone()),
         (None, Some(e)) if e != "-" => Some(Path::new(e).with_extension("png")),

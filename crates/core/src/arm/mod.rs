@@ -41,7 +41,7 @@ pub use closed_loop::{ArmEvalError, ArmExternal, ArmLoop, ArmOutputs, UrdfSource
 pub use params::*;
 pub use record::{base_width, columns, columns_for, ArmMetrics, ArmRun};
 pub use stepper::{run_to_end, simulate_arm, ArmStepper};
-pub use sweep::ArmSweep;
+pub use sweep::{arm_envelope_columns, arm_trace, ArmSweep, ArmTracePoint};
 
 use crate::error::ParamError;
 use crate::urdf::UrdfError;

@@ -1,17 +1,57 @@
 //! [`ArmSweep`]: a grid or Monte Carlo plan (docs/model.md §17) over a URDF arm's parameters
 //! (§18), with the planar sweep's plans, run order and shards: one CSV row per run with the
 //! arm's metrics (per joint where they are per joint) and the run's error, if any. The CLI's
-//! `sweep` and the Python package's `sweep` run it on their own threads.
+//! `sweep` and the Python package's `sweep` run it on their own threads. A Monte Carlo sweep's
+//! envelope ([`ArmSweep::envelope`], [`arm_trace`]) covers the tool's x, y, z and the force
+//! along the wall's normal (`fn`, N) or, without a wall, the force's size (`fe_abs`, N).
 
 use serde_json::Value;
 
 use super::closed_loop::{ArmLoop, UrdfSource};
 use super::params::{set_path, ArmParams};
-use super::record::ArmMetrics;
+use super::record::{ArmMetrics, ArmRun};
 use super::stepper::{run_to_end, ArmStepper};
 use super::ArmError;
 use crate::noise::SplitMix64;
-use crate::sweep::Plan;
+use crate::sweep::{Envelope, Plan};
+
+/// One sample of an arm's run as its envelope reads it: `[t, x1, x2, x3, f]` (s, m, m, m, N),
+/// `f` the force along the wall's unit normal `n . Fe` (positive when the tool presses on the
+/// wall) when the wall is enabled, else `|Fe|`.
+pub type ArmTracePoint = [f64; 5];
+
+/// The envelope's columns of an arm with (`wall`) or without a wall: `x1 x2 x3` and `fn` or
+/// `fe_abs`.
+pub fn arm_envelope_columns(wall: bool) -> [&'static str; 4] {
+    ["x1", "x2", "x3", if wall { "fn" } else { "fe_abs" }]
+}
+
+/// A run's samples as [`ArmTracePoint`]s, its own wall's normal (normalised as the loop does)
+/// for the force.
+pub fn arm_trace(run: &ArmRun) -> Vec<ArmTracePoint> {
+    let wall = &run.params.wall;
+    let wn = wall.normal;
+    let norm = libm::sqrt(wn[0] * wn[0] + wn[1] * wn[1] + wn[2] * wn[2]);
+    let unit = if norm > 0.0 {
+        [wn[0] / norm, wn[1] / norm, wn[2] / norm]
+    } else {
+        [0.0; 3]
+    };
+    let c = |name: &str| run.col(name).unwrap_or(0);
+    let (t, x, fe) = (c("t"), c("x1"), c("fe1"));
+    (0..run.len())
+        .map(|i| {
+            let r = run.row(i);
+            let f = [r[fe], r[fe + 1], r[fe + 2]];
+            let force = if wall.enabled {
+                unit[0] * f[0] + unit[1] * f[1] + unit[2] * f[2]
+            } else {
+                libm::sqrt(f[0] * f[0] + f[1] * f[1] + f[2] * f[2])
+            };
+            [r[t], r[x], r[x + 1], r[x + 2], force]
+        })
+        .collect()
+}
 
 /// A plan on a URDF arm's base parameters (and its URDF, for a file's arm).
 #[derive(Clone, Debug)]
@@ -136,17 +176,54 @@ impl ArmSweep {
 
     /// Runs run `index`: its metrics, or the error that stopped it.
     pub fn run(&self, index: u64) -> Result<ArmMetrics, String> {
+        self.run_keeping(index, |_| {})
+    }
+
+    /// As [`ArmSweep::run`], and hands the finished run (when there is one) to `keep` before it
+    /// is dropped: a trace for the envelope.
+    fn run_keeping(&self, index: u64, keep: impl FnOnce(&ArmRun)) -> Result<ArmMetrics, String> {
         let p = self.params(index)?;
         ArmLoop::with_estimate(&p, source(&self.urdf), source(&self.estimate))
             .and_then(ArmStepper::from_loop)
             .and_then(run_to_end)
-            .map(|r| r.metrics())
+            .map(|r| {
+                keep(&r);
+                r.metrics()
+            })
             .map_err(|e| format!("{}: the simulation failed: {e}", self.scenario))
     }
 
     /// Runs run `index` and writes its CSV row (with its newline).
     pub fn row(&self, index: u64) -> String {
-        row(index, &self.values(index), self.n, &self.run(index))
+        self.row_with(index, |_| {})
+    }
+
+    /// As [`ArmSweep::row`], and hands the finished run (when there is one) to `keep`.
+    pub fn row_with(&self, index: u64, keep: impl FnOnce(&ArmRun)) -> String {
+        row(
+            index,
+            &self.values(index),
+            self.n,
+            &self.run_keeping(index, keep),
+        )
+    }
+
+    /// An envelope of no run over this sweep's columns ([`arm_envelope_columns`]: with `fn`
+    /// when the base's wall is enabled).
+    pub fn envelope(&self) -> Envelope {
+        let wall = super::params::get_path(&self.base, "wall.enabled")
+            .and_then(Value::as_bool)
+            .unwrap_or(false);
+        Envelope::of_columns(&arm_envelope_columns(wall))
+    }
+
+    /// The base setup's own run (the nominal arm of a Monte Carlo sweep), or its error.
+    pub fn nominal(&self) -> Result<ArmRun, String> {
+        let p: ArmParams = serde_json::from_value(self.base.clone()).map_err(|e| e.to_string())?;
+        ArmLoop::with_estimate(&p, source(&self.urdf), source(&self.estimate))
+            .and_then(ArmStepper::from_loop)
+            .and_then(run_to_end)
+            .map_err(|e| e.to_string())
     }
 
     /// The CSV header: `index`, the varied paths, the metrics, `error`; with its newline.
