@@ -373,3 +373,23 @@ fn a_delayed_torque_arrives_a_tick_later() {
         );
     }
 }
+
+#[wasm_bindgen_test(unsupported = test)]
+fn a_law_by_value_gives_the_bits_of_the_law_in_place() {
+    // The Spy calls SerialRobust's `control` (the trait's default: a fresh command filled by
+    // its `control_into`); the loop's built-in law calls `control_into` on the loop's own
+    // command. The two runs are the same bits (docs/model.md §18.7).
+    let mut p = base(0.05);
+    p.controller.rate_hz = Some(1000.0);
+    p.push.torque = [0.3, -0.2, 0.1];
+    p.push.duration = 1.0;
+    let (spied_rows, _) = spied(&p);
+    let (mut st, mut rows) = (ArmStepper::new(&p, None).unwrap(), Vec::new());
+    let steps = (p.sim.duration / p.sim.dt).round() as u64;
+    st.advance(steps, impedance_core::arm::ArmExternal::None, &mut rows)
+        .unwrap();
+    let own: Vec<u64> = rows.iter().map(|v| v.to_bits()).collect();
+    let by_value: Vec<u64> = spied_rows.concat().iter().map(|v| v.to_bits()).collect();
+    assert_eq!(own.len(), by_value.len());
+    assert!(own == by_value, "the law by value gave other bits");
+}

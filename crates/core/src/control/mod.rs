@@ -158,9 +158,19 @@ pub trait Dynamics<A: Arm + ?Sized> {
 /// continuous-time loop and at every tick of the sampled loop (docs/model.md §§8 and 13), so
 /// a law keeps no state of its own between calls: state that evolves belongs to the ODE (as
 /// `phi^` of (57) does).
+///
+/// A law implements one of [`Controller::control`] and [`Controller::control_into`] (each
+/// one's default calls the other; a law that implements neither recurses without end): a law
+/// that builds its command by value (the planar arm's) implements `control`, one that writes
+/// into a command it is handed, allocating nothing (a serial arm's), `control_into`.
 pub trait Controller<A: Arm + ?Sized>: Send + Sync {
-    /// The command for this instant, or why there is none.
-    fn control(&self, obs: &Observation<'_, A>) -> Result<Command<A>, ControlError>;
+    /// The command for this instant, or why there is none. By default a fresh command of the
+    /// arm's shape (zeros like `obs.q`) filled by [`Controller::control_into`].
+    fn control(&self, obs: &Observation<'_, A>) -> Result<Command<A>, ControlError> {
+        let mut out = Command::torque(obs.q.zeros_like());
+        self.control_into(obs, &mut out)?;
+        Ok(out)
+    }
 
     /// The command for this instant into `out` (a command of the arm's shape from an earlier
     /// call), so that a law whose vectors live on the heap (a serial arm's) need allocate

@@ -342,12 +342,6 @@ impl SerialRobust {
 }
 
 impl Controller<Serial> for SerialRobust {
-    fn control(&self, obs: &Observation<'_, Serial>) -> Result<Command<Serial>, ControlError> {
-        let mut out = Command::torque(DVector::zeros(obs.q.len()));
-        self.control_into(obs, &mut out)?;
-        Ok(out)
-    }
-
     fn control_into(
         &self,
         o: &Observation<'_, Serial>,

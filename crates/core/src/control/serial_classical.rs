@@ -21,7 +21,6 @@
 use std::fmt;
 use std::sync::Mutex;
 
-use nalgebra::DVector;
 
 use super::{Command, ControlError, Controller, Observation, Serial};
 use crate::arm::{ArmControllerParams, ArmImpedanceParams};
@@ -104,12 +103,6 @@ impl fmt::Debug for SerialClassical {
 }
 
 impl Controller<Serial> for SerialClassical {
-    fn control(&self, obs: &Observation<'_, Serial>) -> Result<Command<Serial>, ControlError> {
-        let mut out = Command::torque(DVector::zeros(obs.q.len()));
-        self.control_into(obs, &mut out)?;
-        Ok(out)
-    }
-
     fn control_into(
         &self,
         o: &Observation<'_, Serial>,
