@@ -649,3 +649,50 @@ fn the_classical_null_damping_sets_the_null_space_response() {
         }
     }
 }
+
+#[wasm_bindgen_test(unsupported = test)]
+fn a_hand_turned_away_turns_the_tool_as_springs_in_series() {
+    // The hand holds the tool at R_A = Exp(phi_A) R_d with a rotational spring k_h (and a
+    // damper): it exerts -k_h e_h on the tool, which drives the rotational filter as a torque
+    // push does (docs/model.md §18.8). At rest the tool's turn theta from R_d satisfies
+    // theta = -T/K_o with T = k_h (theta - phi_A): theta = k_h phi_A / (K_o + k_h) per axis
+    // (small angles), springs in series.
+    let mut p = ArmParams::preset("panda-free").unwrap();
+    p.plant.payload_mass = 0.0;
+    p.trajectory.amplitude = [0.0; 3];
+    let k = [10.0, 20.0, 15.0];
+    p.impedance.rot_stiffness = k;
+    p.sim.duration = 4.0;
+    let lp = ArmLoop::new(&p, None).unwrap();
+    let model = lp.model().clone();
+    let mut d = Data::new(&model);
+    model.forward(&mut d, &PANDA_READY).unwrap();
+    let r_d = d.tool.e;
+    let phi_a = nalgebra::Vector3::new(0.02, -0.03, 0.01);
+    let r_a = impedance_core::arm::rotation::exp_so3(&phi_a) * r_d;
+    let k_h = 5.0;
+    let rows: [[f64; 3]; 3] = std::array::from_fn(|i| std::array::from_fn(|j| r_a[(i, j)]));
+    let x0 = d.tool.r;
+    let hand =
+        impedance_core::arm::HandSpring::new([x0[0], x0[1], x0[2]], 0.0, 0.0, rows, k_h, 0.5)
+            .unwrap();
+    let mut st = ArmStepper::new(&p, None).unwrap();
+    let steps = (p.sim.duration / p.sim.dt).round() as u64;
+    let mut out = Vec::new();
+    st.advance(steps, ArmExternal::Hand(hand), &mut out)
+        .unwrap();
+    model.forward(&mut d, &st.state()[..7]).unwrap();
+    let turn = log_small(&(d.tool.e * r_d.transpose()));
+    for a in 0..3 {
+        let want = k_h * phi_a[a] / (k[a] + k_h);
+        eprintln!(
+            "axis {a}: the tool turned {} rad, springs in series {want}",
+            turn[a]
+        );
+        assert!(
+            (turn[a] - want).abs() < 0.02 * want.abs(),
+            "axis {a}: {} rad against k_h phi_A / (K_o + k_h) = {want}",
+            turn[a]
+        );
+    }
+}

@@ -47,6 +47,10 @@ pub enum ArmExternal {
         /// Its damping, N s/m.
         damping: f64,
     },
+    /// A hand holding the tool in position and orientation ([`super::HandSpring`]): the
+    /// force of `Spring`, and the torque `k_o e_h + b_o w` the tool exerts on it
+    /// (docs/model.md §18.8).
+    Hand(super::HandSpring),
 }
 
 impl ArmExternal {
@@ -59,6 +63,15 @@ impl ArmExternal {
                 stiffness,
                 damping,
             } => (p - Vector3::new(anchor[0], anchor[1], anchor[2])) * stiffness + pdot * damping,
+            ArmExternal::Hand(h) => h.force(p, pdot),
+        }
+    }
+
+    /// The torque the tool of rotation `r` turning at `w` exerts, N m (the hand's alone).
+    fn torque(&self, r: &Matrix3<f64>, w: &Vector3<f64>) -> Option<Vector3<f64>> {
+        match self {
+            ArmExternal::Hand(h) => Some(h.torque(r, w)),
+            _ => None,
         }
     }
 }
@@ -726,10 +739,34 @@ impl ArmLoop {
 
     /// What perfect sensors read of the state `s` at `t`: the true force on the tool, N.
     pub fn sense(&mut self, t: f64, s: &[f64], ext: &ArmExternal) -> [f64; 3] {
+        self.sense_wrench(t, s, ext).0
+    }
+
+    /// What a perfect wrist sensor reads of the state `s` at `t`: the true force (N) and
+    /// torque (N m) on the tool (docs/model.md §18.8).
+    pub fn sense_wrench(&mut self, t: f64, s: &[f64], ext: &ArmExternal) -> ([f64; 3], [f64; 3]) {
         let n = self.model.n();
-        let (p, _, pdot, _) = self.kinematics(&s[..n], &s[n..2 * n]);
+        let (p, rot, pdot, w) = self.kinematics(&s[..n], &s[n..2 * n]);
         let fe = self.environment(t, &p, &pdot, ext);
-        [fe[0], fe[1], fe[2]]
+        ([fe[0], fe[1], fe[2]], self.torque_on(t, &rot, &w, ext))
+    }
+
+    /// The torque on the tool at `t` of rotation `rot` turning at `w`, N m: the push's and
+    /// the hand's (docs/model.md §18.8).
+    fn torque_on(
+        &self,
+        t: f64,
+        rot: &Matrix3<f64>,
+        w: &Vector3<f64>,
+        ext: &ArmExternal,
+    ) -> [f64; 3] {
+        let mut te = self.torque(t);
+        if let Some(h) = ext.torque(rot, w) {
+            for i in 0..3 {
+                te[i] += h[i];
+            }
+        }
+        te
     }
 
     /// The filter (14) per translational axis driven by `fe`, and the modified target (15):
@@ -946,7 +983,7 @@ impl ArmLoop {
         }
         // The rotational filter, driven by the torque the controller measured; the plant by
         // the true one.
-        let te = self.torque(t);
+        let te = self.torque_on(t, &rot, &w, ext);
         let (yodd, rt) = self.rot_filter(
             &rest[8..11],
             &rest[11..14],

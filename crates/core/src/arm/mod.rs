@@ -10,6 +10,7 @@
 //! | `params.rs` | [`ArmParams`]: names, presets `panda-free`, `panda-table`, `panda-adaptive`, ranges |
 //! | `rotation.rs` | the rotational filter's target `Exp(-y_o) R_d`, its exact angular velocity and acceleration |
 //! | `task.rs` | the pose error and its exact derivative; `qp_dot`, `qp_ddot` by `J^-1` or `J+` (21), (22) |
+//! | `hand.rs` | [`HandSpring`]: a hand holding the tool in position and orientation |
 //! | `ik.rs` | the start by inverse kinematics |
 //! | `closed_loop.rs` | [`ArmLoop`]: the ODE, the environment, the filter (14), the law, the clamp, the plant (1) |
 //! | `stepper.rs` | [`ArmStepper`]: RK4 in chunks with an external force; [`simulate_arm`] |
@@ -29,6 +30,7 @@
 #![allow(clippy::needless_range_loop)]
 
 mod closed_loop;
+mod hand;
 mod ik;
 mod params;
 mod record;
@@ -38,6 +40,7 @@ mod sweep;
 pub mod task;
 
 pub use closed_loop::{ArmEvalError, ArmExternal, ArmLoop, ArmOutputs, UrdfSource};
+pub use hand::*;
 pub use params::*;
 pub use record::{base_width, columns, columns_for, ArmMetrics, ArmRun};
 pub use stepper::{run_to_end, simulate_arm, ArmStepper};

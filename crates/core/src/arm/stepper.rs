@@ -190,8 +190,7 @@ impl ArmStepper {
             Some((at, h)) if at == k || !k.is_multiple_of(sm.steps_per_tick) => return Ok(Some(h)),
             _ => {}
         }
-        let fe = self.lp.sense(t, &self.s, ext);
-        let te = self.lp.torque(t);
+        let (fe, te) = self.lp.sense_wrench(t, &self.s, ext);
         let m = sm.measure(&self.s, n, fe, te);
         let (q_m, rest) = m.split_at(n);
         let (qd_m, w) = rest.split_at(n);
