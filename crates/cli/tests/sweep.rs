@@ -410,8 +410,11 @@ fn bad_specs_are_errors_that_name_them() {
     }
 }
 
+/// A CSV's header's names and its rows' numbers.
+type RunCsv = (Vec<String>, Vec<Vec<f64>>);
+
 /// A CSV's columns by name: the header's names and the rows' numbers.
-fn numbers(csv: &str) -> (Vec<String>, Vec<Vec<f64>>) {
+fn numbers(csv: &str) -> RunCsv {
     let mut lines = csv.lines();
     let header = lines.next().unwrap().split(',').map(String::from).collect();
     let rows = lines
@@ -452,7 +455,7 @@ fn an_arms_envelope_is_min_mean_max_of_its_runs_alone() {
     args.extend_from_slice(&base);
     let rows = table(&ok(&cli(&args)));
     assert_eq!(rows.len(), 3);
-    let runs: Vec<(Vec<String>, Vec<Vec<f64>>)> = rows
+    let runs: Vec<RunCsv> = rows
         .iter()
         .map(|row| {
             assert_eq!(field(row, "error"), "", "{row:?}");
@@ -479,19 +482,21 @@ fn an_arms_envelope_is_min_mean_max_of_its_runs_alone() {
     let col = |h: &[String], name: &str| h.iter().position(|c| c == name).unwrap();
     let mut pressed = false;
     for (k, er) in env_rows.iter().enumerate() {
-        let at = |r: &(Vec<String>, Vec<Vec<f64>>), name: &str| r.1[k][col(&r.0, name)];
+        let at = |r: &RunCsv, name: &str| r.1[k][col(&r.0, name)];
         for r in &runs {
             assert_eq!(at(r, "t"), er[0], "sample {k}: the times");
         }
-        let quantities: [Box<dyn Fn(&(Vec<String>, Vec<Vec<f64>>)) -> f64>; 4] = [
-            Box::new(|r| at(r, "x1")),
-            Box::new(|r| at(r, "x2")),
-            Box::new(|r| at(r, "x3")),
-            // n = (0, 0, -1) as the core normalises it, dotted with Fe.
-            Box::new(|r| 0.0 * at(r, "fe1") + 0.0 * at(r, "fe2") + -1.0 * at(r, "fe3")),
-        ];
-        for (c, q) in quantities.iter().enumerate() {
-            let v: Vec<f64> = runs.iter().map(q).collect();
+        let quantities = |r: &RunCsv| {
+            [
+                at(r, "x1"),
+                at(r, "x2"),
+                at(r, "x3"),
+                // n = (0, 0, -1) as the core normalises it, dotted with Fe.
+                0.0 * at(r, "fe1") + 0.0 * at(r, "fe2") - at(r, "fe3"),
+            ]
+        };
+        for c in 0..4 {
+            let v: Vec<f64> = runs.iter().map(|r| quantities(r)[c]).collect();
             let want = [
                 v[0].min(v[1]).min(v[2]),
                 (v[0] + v[1] + v[2]) / 3.0,

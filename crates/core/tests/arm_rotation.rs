@@ -594,8 +594,8 @@ fn the_classical_rotational_damping_sets_the_decay_of_a_turn() {
         }
         rates.push(rate);
     }
-    for a in 0..3 {
-        let ratio = rates[0][a] / rates[1][a];
+    for (a, (b_once, b_twice)) in rates[0].iter().zip(&rates[1]).enumerate() {
+        let ratio = b_once / b_twice;
         assert!(
             (ratio - 2.0).abs() < 0.04,
             "axis {a}: doubling B_o divides the rate by {ratio}, not 2"

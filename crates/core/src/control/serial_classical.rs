@@ -21,7 +21,6 @@
 use std::fmt;
 use std::sync::Mutex;
 
-
 use super::{Command, ControlError, Controller, Observation, Serial};
 use crate::arm::{ArmControllerParams, ArmImpedanceParams};
 use crate::multibody::linalg::{cholesky, cholesky_solve};

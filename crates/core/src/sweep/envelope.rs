@@ -91,17 +91,13 @@ impl Envelope {
         }
         if self.runs == 0 {
             self.t = rows.iter().map(|r| r.as_ref()[0]).collect();
-            self.min = rows
-                .iter()
-                .flat_map(|r| r.as_ref()[1..].to_vec())
-                .collect();
+            self.min = rows.iter().flat_map(|r| r.as_ref()[1..].to_vec()).collect();
             self.max = self.min.clone();
             self.sum = self.min.clone();
             self.runs = 1;
             return true;
         }
-        if rows.len() != self.t.len()
-            || rows.iter().zip(&self.t).any(|(r, t)| r.as_ref()[0] != *t)
+        if rows.len() != self.t.len() || rows.iter().zip(&self.t).any(|(r, t)| r.as_ref()[0] != *t)
         {
             self.skipped += 1;
             return false;
