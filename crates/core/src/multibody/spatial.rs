@@ -226,14 +226,77 @@ impl Inertia {
     }
 
     /// The same body about the parent frame's origin, in the parent's coordinates, for the child
-    /// frame `x`.
+    /// frame `x` (docs/model.md §18.3): `h' = E h + m r` (kg m) and
+    /// `I' = E I E^T - [h']x [r]x - [r]x [h']x - m [r]x^2` (kg m^2) with `h` rotated first.
+    ///
+    /// Only the six entries of the symmetric `I'` that are kept are computed, and the skew
+    /// matrices' structural zeros are left out of the products: every other operation is the
+    /// one nalgebra's dense 3 x 3 products perform, in its order (entry `(i, j)` of `A B` is
+    /// `(a_i0 b_0j + a_i1 b_1j) + a_i2 b_2j`), so the values are the dense formula's bit for bit
+    /// (a zero's sign aside; a unit test compares them).
     #[inline(always)]
     pub fn to_parent(&self, x: &Xform) -> Inertia {
+        let e = &x.e;
+        let (rx, ry, rz) = (x.r.x, x.r.y, x.r.z);
+        let m = self.m;
+        let hc = &self.h;
+        // h rotated: E h.
+        let he = |i: usize| (e[(i, 0)] * hc.x + e[(i, 1)] * hc.y) + e[(i, 2)] * hc.z;
+        let (a, b, c) = (he(0), he(1), he(2));
+        // T = E S (S the symmetric inertia), then E S E^T's kept entries.
+        let s = sym(&self.i);
+        let t = e * s;
+        let ib = |i: usize, j: usize| {
+            (t[(i, 0)] * e[(j, 0)] + t[(i, 1)] * e[(j, 1)]) + t[(i, 2)] * e[(j, 2)]
+        };
+        // [h]x [r]x, [r]x [h]x and [r]x [r]x without their structural zeros, h = (a, b, c),
+        // r = (rx, ry, rz).
+        let hr = [
+            (-c) * rz + b * (-ry),
+            b * rx,
+            c * (-rz) + (-a) * rx,
+            (-c) * (-rx),
+            c * ry,
+            (-b) * ry + a * (-rx),
+        ];
+        let rh = [
+            (-rz) * c + ry * (-b),
+            ry * a,
+            rz * (-c) + (-rx) * a,
+            (-rz) * (-a),
+            rz * b,
+            (-ry) * b + rx * (-a),
+        ];
+        let rr = [
+            (-rz) * rz + ry * (-ry),
+            ry * rx,
+            rz * (-rz) + (-rx) * rx,
+            (-rz) * (-rx),
+            rz * ry,
+            (-ry) * ry + rx * (-rx),
+        ];
+        // The kept entries (0,0), (0,1), (1,1), (0,2), (1,2), (2,2): Pinocchio's order.
+        let ij = [(0, 0), (0, 1), (1, 1), (0, 2), (1, 2), (2, 2)];
+        let mut io = [0.0; 6];
+        for k in 0..6 {
+            let (i, j) = ij[k];
+            io[k] = ((ib(i, j) - hr[k]) - rh[k]) - rr[k] * m;
+        }
+        Inertia {
+            m,
+            h: Vector3::new(a + rx * m, b + ry * m, c + rz * m),
+            i: io,
+        }
+    }
+
+    /// [`Inertia::to_parent`] by nalgebra's dense 3 x 3 products: the reference its bits are
+    /// tested against.
+    #[cfg(test)]
+    pub(crate) fn to_parent_dense(&self, x: &Xform) -> Inertia {
         let e = &x.e;
         let r = &x.r;
         let he = e * self.h;
         let ibar = e * sym(&self.i) * e.transpose();
-        // I_parent = E I E^T - [h]x[r]x - [r]x[h]x - m [r]x[r]x, with h = E h_child.
         let rx = skew(r);
         let hx = skew(&he);
         let io = ibar - hx * rx - rx * hx - rx * rx * self.m;
@@ -293,4 +356,52 @@ pub fn axis_rotation(a: &Vector3<f64>, s: f64, c: f64) -> Matrix3<f64> {
         k * y * z + s * x,
         c + k * z * z,
     )
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// [`Inertia::to_parent`] gives the dense products' numbers exactly, at random bodies and
+    /// transforms (rotations by random angles about random axes, and the exact zeros of
+    /// axis-aligned ones).
+    #[test]
+    fn to_parent_gives_the_dense_products_bits() {
+        let mut x: u64 = 5;
+        let mut u = |lo: f64, hi: f64| {
+            x = x
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            lo + (hi - lo) * ((x >> 11) as f64 / (1u64 << 53) as f64)
+        };
+        for case in 0..4000 {
+            let axis = Vector3::new(u(-1.0, 1.0), u(-1.0, 1.0), u(-1.0, 1.0)).normalize();
+            let axis = if case % 3 == 0 { Vector3::z() } else { axis };
+            let q = u(-3.0, 3.0);
+            let e =
+                axis_rotation(&axis, libm::sin(q), libm::cos(q)) * rpy(&[u(-3.0, 3.0), 0.0, 0.0]);
+            let mut r = Vector3::new(u(-0.5, 0.5), u(-0.5, 0.5), u(-0.5, 0.5));
+            if case % 5 == 0 {
+                r.x = 0.0;
+                r.y = 0.0;
+            }
+            let c = Vector3::new(u(-0.2, 0.2), u(-0.2, 0.2), u(-0.2, 0.2));
+            let a = Matrix3::new(
+                u(-1.0, 1.0),
+                u(-1.0, 1.0),
+                u(-1.0, 1.0),
+                u(-1.0, 1.0),
+                u(-1.0, 1.0),
+                u(-1.0, 1.0),
+                u(-1.0, 1.0),
+                u(-1.0, 1.0),
+                u(-1.0, 1.0),
+            );
+            let body = Inertia::from_com(u(0.1, 5.0), &c, &(a * a.transpose() * 0.1));
+            let x = Xform { e, r };
+            let (fast, dense) = (body.to_parent(&x), body.to_parent_dense(&x));
+            // `==` also equates the zeros of either sign, the one difference allowed.
+            assert_eq!(fast, dense, "case {case}");
+        }
+    }
 }
