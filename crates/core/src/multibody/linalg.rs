@@ -6,22 +6,27 @@
 /// Cholesky factor `L` (the upper triangle is left as it was). `false` when `a` is not positive
 /// definite.
 pub fn cholesky(a: &mut [f64], n: usize) -> bool {
+    if a.len() < n * n {
+        return false;
+    }
+    // Row by row over slices (so that the products need no index checks), every entry the
+    // same operations in the same order: `a_ij - sum_k l_ik l_jk`, `k` ascending.
     for j in 0..n {
-        let mut d = a[j * n + j];
-        for k in 0..j {
-            d -= a[j * n + k] * a[j * n + k];
-        }
+        let (row_j, below) = a[j * n..n * n].split_at_mut(n);
+        let lj = &row_j[..j];
+        let d = lj.iter().fold(row_j[j], |d, x| d - x * x);
         if d.is_nan() || d <= 0.0 {
             return false;
         }
         let d = d.sqrt();
-        a[j * n + j] = d;
-        for i in j + 1..n {
-            let mut s = a[i * n + j];
-            for k in 0..j {
-                s -= a[i * n + k] * a[j * n + k];
-            }
-            a[i * n + j] = s / d;
+        row_j[j] = d;
+        let lj = &row_j[..j];
+        for row_i in below.chunks_exact_mut(n) {
+            let s = row_i[..j]
+                .iter()
+                .zip(lj)
+                .fold(row_i[j], |s, (x, y)| s - x * y);
+            row_i[j] = s / d;
         }
     }
     true
@@ -29,19 +34,27 @@ pub fn cholesky(a: &mut [f64], n: usize) -> bool {
 
 /// Solves `L L^T x = b` in place with the factor of [`cholesky`].
 pub fn cholesky_solve(l: &[f64], n: usize, b: &mut [f64]) {
-    for i in 0..n {
-        let mut s = b[i];
-        for k in 0..i {
-            s -= l[i * n + k] * b[k];
-        }
-        b[i] = s / l[i * n + i];
+    if n == 0 {
+        return;
     }
+    let (l, b) = (&l[..n * n], &mut b[..n]);
+    // Forward: `b_i = (b_i - sum_(k < i) l_ik b_k) / l_ii`, `k` ascending.
+    for (i, row) in l.chunks_exact(n).enumerate() {
+        let (done, rest) = b.split_at_mut(i);
+        let s = row[..i]
+            .iter()
+            .zip(done.iter())
+            .fold(rest[0], |s, (x, y)| s - x * y);
+        rest[0] = s / row[i];
+    }
+    // Backward: `b_i = (b_i - sum_(k > i) l_ki b_k) / l_ii`, `k` ascending.
     for i in (0..n).rev() {
-        let mut s = b[i];
-        for k in i + 1..n {
-            s -= l[k * n + i] * b[k];
+        let (head, tail) = b.split_at_mut(i + 1);
+        let mut s = head[i];
+        for (k, bk) in tail.iter().enumerate() {
+            s -= l[(i + 1 + k) * n + i] * bk;
         }
-        b[i] = s / l[i * n + i];
+        head[i] = s / l[i * n + i];
     }
 }
 
