@@ -11,8 +11,36 @@
 use nalgebra::Vector3;
 
 use super::model::joint_motion;
+use super::spatial::Xform;
 use super::{Data, JointKind, Model};
 use crate::urdf::UrdfError;
+
+/// `P * R_z(q)` for a revolute joint about its body's `z` axis (docs/model.md §18.2), `s` and
+/// `c` the sine and cosine of `q`: the dense product `placement.compose(&joint_motion(..))` with
+/// the exact zeros of Rodrigues' matrix about `(0, 0, 1)` left out. Its entries are `c`, `-s`,
+/// `s`, `c` and `c + (1 - c)` (each as Rodrigues' formula rounds it, `k 0 0 = 0`), the other
+/// four zero, and the joint moves no origin, so every kept operation is the dense one in
+/// nalgebra's order and the frame is the same bits (a zero's sign aside; a unit test compares
+/// them).
+#[inline(always)]
+fn placement_about_z(p: &Xform, s: f64, c: f64) -> Xform {
+    let m22 = c + (1.0 - c);
+    let e = &p.e;
+    let row = |i: usize| {
+        [
+            e[(i, 0)] * c + e[(i, 1)] * s,
+            e[(i, 0)] * (-s) + e[(i, 1)] * c,
+            e[(i, 2)] * m22,
+        ]
+    };
+    let [r0, r1, r2] = [row(0), row(1), row(2)];
+    Xform {
+        e: nalgebra::Matrix3::new(
+            r0[0], r0[1], r0[2], r1[0], r1[1], r1[2], r2[0], r2[1], r2[2],
+        ),
+        r: p.r,
+    }
+}
 
 impl Model {
     /// Every body's frame at `q` (rad or m), the tool's frame and the joints' world axes.
@@ -22,10 +50,20 @@ impl Model {
         self.check_len("the workspace", data.n())?;
         let mut parent = super::spatial::Xform::IDENTITY;
         for (i, j) in self.joints.iter().enumerate() {
-            let rel = j.placement.compose(&joint_motion(j.kind, &j.axis, q[i]));
+            let about_z = j.kind == JointKind::Revolute && j.axis == Vector3::z();
+            let rel = if about_z {
+                placement_about_z(&j.placement, libm::sin(q[i]), libm::cos(q[i]))
+            } else {
+                j.placement.compose(&joint_motion(j.kind, &j.axis, q[i]))
+            };
             let world = parent.compose(&rel);
             data.rel[i] = rel;
-            data.axis[i] = world.e * j.axis;
+            // `E (0, 0, 1)` is `E`'s last column: `(e_i0 0 + e_i1 0) + e_i2 1`, the same bits.
+            data.axis[i] = if about_z {
+                world.e.column(2).into_owned()
+            } else {
+                world.e * j.axis
+            };
             data.world[i] = world;
             parent = world;
         }
@@ -93,5 +131,48 @@ impl Model {
             }
         }
         Ok([pdot.x, pdot.y, pdot.z, w_prev.x, w_prev.y, w_prev.z])
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::multibody::spatial::rpy;
+
+    /// [`placement_about_z`] gives the dense product's frame exactly, at random placements and
+    /// angles (zero and the quarter turns included).
+    #[test]
+    fn about_z_gives_the_dense_products_bits() {
+        let mut x: u64 = 3;
+        let mut u = |lo: f64, hi: f64| {
+            x = x
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            lo + (hi - lo) * ((x >> 11) as f64 / (1u64 << 53) as f64)
+        };
+        let quarter = std::f64::consts::FRAC_PI_2;
+        for case in 0..4000 {
+            let angles = [u(-3.0, 3.0), u(-3.0, 3.0), u(-3.0, 3.0)];
+            let angles = if case % 4 == 0 {
+                [quarter, 0.0, -quarter]
+            } else {
+                angles
+            };
+            let p = Xform {
+                e: rpy(&angles),
+                r: Vector3::new(u(-0.5, 0.5), u(-0.5, 0.5), u(-0.5, 0.5)),
+            };
+            let q = match case % 5 {
+                0 => 0.0,
+                1 => quarter,
+                _ => u(-4.0, 4.0),
+            };
+            let z = Vector3::z();
+            let dense = p.compose(&joint_motion(JointKind::Revolute, &z, q));
+            let fast = placement_about_z(&p, libm::sin(q), libm::cos(q));
+            // `==` also equates the zeros of either sign, the one difference allowed.
+            assert_eq!(fast, dense, "case {case}");
+            assert_eq!(dense.e * z, dense.e.column(2).into_owned(), "case {case}");
+        }
     }
 }
