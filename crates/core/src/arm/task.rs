@@ -60,14 +60,30 @@ pub fn reference_velocity(
     qp_ddot: &mut [f64],
     scratch: &mut [f64],
 ) -> Result<(), TaskError> {
-    let mat = |a: &[f64], x: &[f64], r: usize| -> f64 { (0..n).map(|c| a[r * n + c] * x[c]).sum() };
+    // Row `r` of `a` (m x n) times `x`, over slices (no index checks): the same products summed
+    // in the same order.
+    let mat = |a: &[f64], x: &[f64], r: usize| -> f64 {
+        a[r * n..r * n + n]
+            .iter()
+            .zip(&x[..n])
+            .map(|(a, x)| a * x)
+            .sum()
+    };
+    // Column `i` of `a^T` times `y` (m), over the rows in order.
+    let mat_t = |a: &[f64], y: &[f64], i: usize| -> f64 {
+        a[..m * n]
+            .chunks_exact(n)
+            .zip(&y[..m])
+            .map(|(row, y)| row[i] * y)
+            .sum()
+    };
     // J J^T and the singular test: sigma_min(J)^2 < threshold^2 iff J J^T - threshold^2 1 is not
     // positive definite.
     let mut a = [0.0; 36];
     for r in 0..m {
         // Symmetric: entry (c, r) is the same products summed in the same order, the same bits.
         for c in 0..=r {
-            let x = (0..n).map(|k| j[r * n + k] * j[c * n + k]).sum();
+            let x = mat(j, &j[c * n..c * n + n], r);
             a[r * m + c] = x;
             a[c * m + r] = x;
         }
@@ -107,14 +123,14 @@ pub fn reference_velocity(
     }
     cholesky_solve(&a[..m * m], m, &mut lambda[..m]);
     for i in 0..n {
-        let jt: f64 = (0..m).map(|r| j[r * n + i] * lambda[r]).sum();
+        let jt = mat_t(j, &lambda, i);
         jtl[i] = jt;
         qp_dot[i] = jt + z[i];
     }
     // lambda' = (J J^T)^-1 (Xp_ddot - Jdot z - J z' - Jdot J^T lambda - J Jdot^T lambda).
     let mut jdtl = [0.0; 64];
     for (i, out) in jdtl.iter_mut().enumerate().take(n) {
-        *out = (0..m).map(|r| jdot[r * n + i] * lambda[r]).sum();
+        *out = mat_t(jdot, &lambda, i);
     }
     let mut ld = [0.0; 6];
     for r in 0..m {
@@ -127,7 +143,7 @@ pub fn reference_velocity(
     cholesky_solve(&a[..m * m], m, &mut ld[..m]);
     // qp_ddot = Jdot^T lambda + J^T lambda' + z'.
     for i in 0..n {
-        let jt: f64 = (0..m).map(|r| j[r * n + i] * ld[r]).sum();
+        let jt = mat_t(j, &ld, i);
         qp_ddot[i] = jdtl[i] + jt + zd[i];
     }
     Ok(())
