@@ -331,8 +331,7 @@ impl Model {
         let mut w = Motion::default();
         for (i, j) in self.joints.iter().enumerate() {
             let x = &data.rel[i];
-            let sub = subspace(j.kind, &j.axis);
-            w = x.motion_to_child(&w).add(&sub.scale(s[i]));
+            w = super::rnea::add_joint(j.kind, &j.axis, &x.motion_to_child(&w), s[i]);
             let [v, vr, a] = data.motions[i];
             let (za, zv, zr, zw) = (
                 ZMotion::of(&a),

@@ -7,10 +7,43 @@
 //! is `-g`); `f_i = I_i a_i + (v_i x* I_i vr_i + vr_i x* I_i v_i) / 2`. Backward: `tau_i = S_i . f_i`,
 //! `f_parent += X_i* f_i`. With `qd_r = qd` this is RNEA itself.
 
+use nalgebra::Vector3;
+
 use super::crba::{project, subspace};
 use super::spatial::{Inertia, Motion};
-use super::{Data, Model};
+use super::{Data, JointKind, Model};
 use crate::urdf::UrdfError;
+
+/// `m + S q`, the motion `m` plus the joint's motion at the rate `q` (docs/model.md §18.3). For a
+/// revolute joint (`S = (a, 0)`) the linear part is `m.v` itself: the dense `m.v + 0 q` adds a
+/// zero, so the value is the same bits (a zero's sign aside).
+#[inline(always)]
+pub(crate) fn add_joint(kind: JointKind, axis: &Vector3<f64>, m: &Motion, q: f64) -> Motion {
+    match kind {
+        JointKind::Revolute => Motion {
+            w: m.w + axis * q,
+            v: m.v,
+        },
+        JointKind::Prismatic => m.add(&subspace(kind, axis).scale(q)),
+    }
+}
+
+/// `m x (S q)`, the motion cross product with the joint's motion at the rate `q`. For a revolute
+/// joint it is `(w x a q, v x a q)`: the dense product's `w x 0` term is a zero added, so the
+/// value is the same bits (a zero's sign aside).
+#[inline(always)]
+fn cross_joint(kind: JointKind, axis: &Vector3<f64>, m: &Motion, q: f64) -> Motion {
+    match kind {
+        JointKind::Revolute => {
+            let s = axis * q;
+            Motion {
+                w: m.w.cross(&s),
+                v: m.v.cross(&s),
+            }
+        }
+        JointKind::Prismatic => m.cross(&subspace(kind, axis).scale(q)),
+    }
+}
 
 impl Model {
     /// `M(q) qdd_r + C(q, qd) qd_r + G(q)` (with `gravity`; without, the `G` term is dropped) with
@@ -59,14 +92,12 @@ impl Model {
         };
         for (i, j) in self.joints.iter().enumerate() {
             let x = &data.rel[i];
-            let s = subspace(j.kind, &j.axis);
-            v = x.motion_to_child(&v).add(&s.scale(qd[i]));
-            vr = x.motion_to_child(&vr).add(&s.scale(qd_r[i]));
-            let bias = v.cross(&s.scale(qd_r[i])).add(&vr.cross(&s.scale(qd[i])));
-            a = x
-                .motion_to_child(&a)
-                .add(&s.scale(qdd_r[i]))
-                .add(&bias.scale(0.5));
+            let (kind, axis) = (j.kind, &j.axis);
+            v = add_joint(kind, axis, &x.motion_to_child(&v), qd[i]);
+            vr = add_joint(kind, axis, &x.motion_to_child(&vr), qd_r[i]);
+            let bias =
+                cross_joint(kind, axis, &v, qd_r[i]).add(&cross_joint(kind, axis, &vr, qd[i]));
+            a = add_joint(kind, axis, &x.motion_to_child(&a), qdd_r[i]).add(&bias.scale(0.5));
             data.motions[i] = [v, vr, a];
         }
     }
@@ -111,13 +142,10 @@ impl Model {
         };
         for (i, j) in self.joints.iter().enumerate() {
             let x = &data.rel[i];
-            let s = subspace(j.kind, &j.axis);
-            let sq = s.scale(qd[i]);
-            v = x.motion_to_child(&v).add(&sq);
-            a = x
-                .motion_to_child(&a)
-                .add(&s.scale(qdd[i]))
-                .add(&v.cross(&sq));
+            let (kind, axis) = (j.kind, &j.axis);
+            v = add_joint(kind, axis, &x.motion_to_child(&v), qd[i]);
+            a = add_joint(kind, axis, &x.motion_to_child(&a), qdd[i])
+                .add(&cross_joint(kind, axis, &v, qd[i]));
             let inertia = Inertia::from_params(&p[10 * i..10 * i + 10]);
             data.f[i] = inertia.apply(&a).add(&v.cross_force(&inertia.apply(&v)));
         }
