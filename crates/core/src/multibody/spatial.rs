@@ -275,17 +275,13 @@ impl Inertia {
             rz * ry,
             (-ry) * ry + rx * (-rx),
         ];
-        // The kept entries (0,0), (0,1), (1,1), (0,2), (1,2), (2,2): Pinocchio's order, written
-        // out so that every index is a constant.
-        let io = |k: usize, e_ij: f64| ((e_ij - hr[k]) - rh[k]) - rr[k] * m;
-        let io = [
-            io(0, ib(0, 0)),
-            io(1, ib(0, 1)),
-            io(2, ib(1, 1)),
-            io(3, ib(0, 2)),
-            io(4, ib(1, 2)),
-            io(5, ib(2, 2)),
-        ];
+        // The kept entries (0,0), (0,1), (1,1), (0,2), (1,2), (2,2): Pinocchio's order.
+        let ij = [(0, 0), (0, 1), (1, 1), (0, 2), (1, 2), (2, 2)];
+        let mut io = [0.0; 6];
+        for k in 0..6 {
+            let (i, j) = ij[k];
+            io[k] = ((ib(i, j) - hr[k]) - rh[k]) - rr[k] * m;
+        }
         Inertia {
             m,
             h: Vector3::new(a + rx * m, b + ry * m, c + rz * m),
