@@ -14,9 +14,9 @@ use super::spatial::{Inertia, Motion};
 use super::{Data, JointKind, Model};
 use crate::urdf::UrdfError;
 
-/// `m + S q`, the motion `m` plus the joint's motion at the rate `q` (docs/model.md §18.3). For a
-/// revolute joint (`S = (a, 0)`) the linear part is `m.v` itself: the dense `m.v + 0 q` adds a
-/// zero, so the value is the same bits (a zero's sign aside).
+/// `m + S q`, the motion `m` plus the joint's motion at the rate `q` (rad/s or m/s, docs/model.md
+/// §18.3). For a revolute joint (`S = (a, 0)`) the linear part is `m.v` itself: the dense
+/// `m.v + 0 q` adds a zero, so the value is the same bits (a zero's sign aside).
 #[inline(always)]
 pub(crate) fn add_joint(kind: JointKind, axis: &Vector3<f64>, m: &Motion, q: f64) -> Motion {
     match kind {
@@ -28,9 +28,9 @@ pub(crate) fn add_joint(kind: JointKind, axis: &Vector3<f64>, m: &Motion, q: f64
     }
 }
 
-/// `m x (S q)`, the motion cross product with the joint's motion at the rate `q`. For a revolute
-/// joint it is `(w x a q, v x a q)`: the dense product's `w x 0` term is a zero added, so the
-/// value is the same bits (a zero's sign aside).
+/// `m x (S q)`, the motion cross product with the joint's motion at the rate `q` (rad/s or m/s,
+/// docs/model.md §18.3). For a revolute joint it is `(w x a q, v x a q)`: the dense product's
+/// `w x 0` term is a zero added, so the value is the same bits (a zero's sign aside).
 #[inline(always)]
 fn cross_joint(kind: JointKind, axis: &Vector3<f64>, m: &Motion, q: f64) -> Motion {
     match kind {
@@ -214,5 +214,73 @@ impl Model {
             }
         }
         Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::multibody::ModelOptions;
+
+    /// [`Model::rnea`]'s forward pass with the dense `S q` (its zero linear part included): the
+    /// arithmetic the revolute joints' shortcut must reproduce.
+    fn dense_rnea(model: &Model, data: &mut Data, qd: &[f64], qdd: &[f64], tau: &mut [f64]) {
+        let mut v = Motion::default();
+        let mut a = Motion {
+            w: Vector3::zeros(),
+            v: -model.gravity,
+        };
+        for (i, j) in model.joints.iter().enumerate() {
+            let x = &data.rel[i];
+            let s = subspace(j.kind, &j.axis);
+            let sq = s.scale(qd[i]);
+            v = x.motion_to_child(&v).add(&sq);
+            a = x
+                .motion_to_child(&a)
+                .add(&s.scale(qdd[i]))
+                .add(&v.cross(&sq));
+            let inertia = Inertia::from_params(&model.p[10 * i..10 * i + 10]);
+            data.f[i] = inertia.apply(&a).add(&v.cross_force(&inertia.apply(&v)));
+        }
+        for i in (0..model.n()).rev() {
+            let j = &model.joints[i];
+            tau[i] = project(j.kind, &j.axis, &data.f[i]);
+            if i > 0 {
+                let up = data.rel[i].force_to_parent(&data.f[i]);
+                data.f[i - 1] = data.f[i - 1].add(&up);
+            }
+        }
+    }
+
+    /// The revolute joints' `m + S q` and `m x S q` give the dense pass's torques exactly, at
+    /// random states of the Panda, the UR5 and the paper's arm, at rest and moving.
+    #[test]
+    fn revolute_shortcut_gives_the_dense_passs_bits() {
+        let mut x: u64 = 13;
+        let mut u = |lo: f64, hi: f64| {
+            x = x
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            lo + (hi - lo) * ((x >> 11) as f64 / (1u64 << 53) as f64)
+        };
+        for name in ["panda", "ur5", "paper-arm"] {
+            let model = Model::shipped(name, &ModelOptions::default()).unwrap();
+            let n = model.n();
+            let mut data = Data::new(&model);
+            for case in 0..300 {
+                let q: Vec<f64> = (0..n).map(|_| u(-3.0, 3.0)).collect();
+                let mut qd: Vec<f64> = (0..n).map(|_| u(-2.0, 2.0)).collect();
+                let qdd: Vec<f64> = (0..n).map(|_| u(-5.0, 5.0)).collect();
+                if case % 4 == 0 {
+                    qd.iter_mut().for_each(|x| *x = 0.0);
+                }
+                model.forward(&mut data, &q).unwrap();
+                let (mut t0, mut t1) = (vec![0.0; n], vec![0.0; n]);
+                dense_rnea(&model, &mut data, &qd, &qdd, &mut t0);
+                model.rnea(&mut data, &model.p, &qd, &qdd, &mut t1).unwrap();
+                // `==` also equates the zeros of either sign, the one difference allowed.
+                assert_eq!(t0, t1, "{name}, case {case}");
+            }
+        }
     }
 }

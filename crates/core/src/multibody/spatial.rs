@@ -292,7 +292,7 @@ impl Inertia {
     /// [`Inertia::to_parent`] by nalgebra's dense 3 x 3 products: the reference its bits are
     /// tested against.
     #[cfg(test)]
-    pub(crate) fn to_parent_dense(&self, x: &Xform) -> Inertia {
+    pub(crate) fn dense_to_parent(&self, x: &Xform) -> Inertia {
         let e = &x.e;
         let r = &x.r;
         let he = e * self.h;
@@ -399,7 +399,7 @@ mod tests {
             );
             let body = Inertia::from_com(u(0.1, 5.0), &c, &(a * a.transpose() * 0.1));
             let x = Xform { e, r };
-            let (fast, dense) = (body.to_parent(&x), body.to_parent_dense(&x));
+            let (fast, dense) = (body.to_parent(&x), body.dense_to_parent(&x));
             // `==` also equates the zeros of either sign, the one difference allowed.
             assert_eq!(fast, dense, "case {case}");
         }
