@@ -459,3 +459,48 @@ for (const [w, h] of [[1600, 1000], [1280, 720], [1024, 768], [390, 844]]) {
     }
   });
 }
+
+test('the classical law on the Panda: picked on the page, in the URL, its terms plotted, its CSV the CLI\'s', { timeout: 4 * T_RUN }, async () => {
+  const expected = await cliRun('panda-free', [['controller.kind', 'classical']], ['csv', 'csvTerms']);
+  const { page, context, log } = await openPage(browser, '?robot.model=panda&scenario=panda-free');
+  try {
+    await armSettled(page);
+    const kinds = await page.$$eval('#arm-controller-kind option', (o) => o.map((x) => x.value));
+    assert.deepEqual(kinds, ['robust', 'adaptive', 'classical'], 'the planar page\'s three laws');
+    assert.equal(await page.inputValue('#arm-controller-kind'), 'robust');
+    assert.ok(await page.locator('input[data-arm-param="controller.gamma"]').isVisible(), '(47)\'s gains under (47)');
+    const termsBefore = await page.evaluate(() => document.querySelector('canvas[data-arm-plot="terms"]').toDataURL());
+    const n = await armRuns(page);
+    await page.selectOption('#arm-controller-kind', 'classical');
+    await armSettled(page, n);
+    assert.equal(await page.evaluate(() => window.__impedanceLab.shownParam('controller.kind')), 'classical');
+    await page.waitForFunction(() => location.search.includes('controller.kind=classical'), null, { timeout: T_RUN });
+    assert.match(page.url(), /robot\.model=panda&scenario=panda-free&controller\.kind=classical/);
+    // The law's own controls: no gains of (47), the null-space damping of §19.
+    assert.ok(await page.locator('input[data-arm-param="controller.gamma"]').isHidden(), 'γ does not act under §19');
+    assert.ok(await page.locator('input[data-arm-param="controller.null_damping"]').isVisible(), 'd_null is offered');
+    assert.match(await page.locator('#arm-controls').textContent(), /N m\/rad/, 'k_null in N m/rad under §19');
+    // The terms plot shows the law's three terms; the metrics still show.
+    assert.ok(await drawn(page, 'canvas[data-arm-plot="terms"]'), 'the terms plot is drawn');
+    const termsAfter = await page.evaluate(() => document.querySelector('canvas[data-arm-plot="terms"]').toDataURL());
+    assert.notEqual(termsAfter, termsBefore, 'the terms plot changed with the law');
+    const metrics = await page.$$eval('#arm-metrics tbody tr', (r) => r.map((x) => x.textContent));
+    assert.ok(metrics.length >= 8 && metrics.some((m) => m.startsWith('max |e| x, y, z (mm)')), `metrics: ${metrics}`);
+    // The CSVs, byte for byte the CLI's (the terms: tm, tk, tn per joint).
+    const got = await download(page, '#arm-export-csv');
+    assert.ok(got.bytes.equals(expected.csv), `CSV differs from the CLI's at ${firstDifference(got.bytes, expected.csv)}`);
+    const terms = await download(page, '#arm-export-csv-terms');
+    assert.ok(terms.bytes.equals(expected.csvTerms), `terms CSV differs at ${firstDifference(terms.bytes, expected.csvTerms)}`);
+    const head = terms.bytes.toString('utf8').split('\n')[0].split(',');
+    assert.ok(head.includes('tk7') && head.includes('tn1') && !head.includes('tg1'), `the terms of §19: ${head.slice(-22)}`);
+    // The URL brings the law back.
+    await page.goto(page.url());
+    await armSettled(page);
+    assert.equal(await page.inputValue('#arm-controller-kind'), 'classical');
+    await page.locator('#arm-controller-kind').scrollIntoViewIfNeeded();
+    await shot(page, 'panda-classical');
+    assert.deepEqual(log.pageErrors, []);
+  } finally {
+    await context.close();
+  }
+});

@@ -17,6 +17,7 @@ use crate::robot::setup::{scenario_text, ArmSetup, Robot, UrdfFile, CHOICES};
 use crate::robot::view3d::Preset;
 use crate::robot::{loop_of, url};
 use crate::state::{use_lab, Lab};
+use impedance_core::params::ControllerKind;
 
 /// A slider of a URDF arm: dotted path, label, unit, range, step; `axes`: one slider sets the
 /// three translational axes, each one click away.
@@ -105,6 +106,35 @@ const SLIDERS: [ArmSlider; 12] = [
     ),
     s("wall.point[2]", "table height", "m", 0.2, 0.7, 0.005, false),
 ];
+
+/// The kinds of law a URDF arm runs: `(controller.kind, text)`, as the planar page offers them.
+const KINDS: [(&str, &str); 3] = [
+    ("robust", "robust (47): fixed η"),
+    ("adaptive", "adaptive robust (57): η̂ estimated"),
+    (
+        "classical",
+        "classical impedance (§19): Jᵀ(Kd e + Bd ė) + Ĉq̇ + Ĝ, no filter",
+    ),
+];
+
+/// Whether the setup runs the classical law (docs/model.md §19).
+fn classical(s: &ArmSetup) -> bool {
+    s.params.controller.kind == ControllerKind::Classical
+}
+
+/// Sets `path` of the setup in force to `value`: the run follows, an error (the core's words)
+/// goes to the messages.
+fn apply(lab: Lab, runner: ArmRunner, path: &str, value: serde_json::Value) {
+    let next = lab
+        .arm
+        .setup
+        .with_untracked(|s| s.as_ref().map(|s| s.with(path, value)));
+    match next {
+        Some(Ok(s)) => runner.set(Some(s)),
+        Some(Err(e)) => lab.say(e),
+        None => {}
+    }
+}
 
 /// Opens a URDF file's text as the arm: parsed here by the core's parser; its error (the CLI's
 /// words) goes to the error line and the arm in force stays.
@@ -262,22 +292,31 @@ fn ArmSliderRow(index: usize, #[prop(optional)] axis: Option<usize>) -> impl Int
         } else {
             serde_json::json!(v)
         };
-        let next = lab
-            .arm
-            .setup
-            .with_untracked(|s| s.as_ref().map(|s| s.with(&p2, value)));
-        match next {
-            Some(Ok(s)) => runner.set(Some(s)),
-            Some(Err(e)) => lab.say(e),
-            None => {}
-        }
+        apply(lab, runner, &p2, value);
     };
     let wall = sl.path.starts_with("wall.");
+    // The gains of (47) do not act under the classical law (docs/model.md §19).
+    let gain = matches!(
+        sl.path,
+        "controller.gamma"
+            | "controller.alpha"
+            | "controller.rho"
+            | "controller.lambda"
+            | "controller.eta"
+    );
+    let torque = sl.path == "controller.null_stiffness";
+    let unit = move || {
+        if torque && lab.arm.setup.with(|s| s.as_ref().is_some_and(classical)) {
+            "N m/rad"
+        } else {
+            sl.unit
+        }
+    };
     let hidden = move || {
-        wall && !lab
-            .arm
-            .setup
-            .with(|s| s.as_ref().is_some_and(|s| s.params.wall.enabled))
+        lab.arm.setup.with(|s| {
+            s.as_ref()
+                .is_none_or(|s| (wall && !s.params.wall.enabled) || (gain && classical(s)))
+        })
     };
     let id = format!("arm-{}", path.replace(['.', '[', ']'], "-"));
     view! {
@@ -285,7 +324,7 @@ fn ArmSliderRow(index: usize, #[prop(optional)] axis: Option<usize>) -> impl Int
             <label for=id.clone()>{label}</label>
             <input type="range" id=id data-arm-param=path min=sl.min max=sl.max step=sl.step
                 prop:value=move || value().to_string() on:input=set/>
-            <output>{move || format!("{} {}", impedance_plot::axis::short(value2()), sl.unit)}</output>
+            <output>{move || format!("{} {}", impedance_plot::axis::short(value2()), unit())}</output>
         </div>
     }
 }
@@ -317,6 +356,14 @@ pub fn ArmControls() -> impl IntoView {
             None => {}
         }
     };
+    let kind = move || {
+        lab.arm.setup.with(|s| {
+            s.as_ref()
+                .and_then(|s| s.value("controller.kind"))
+                .map(|v| crate::robot::setup::text(&v))
+                .unwrap_or_default()
+        })
+    };
     let reset = move |_| {
         let next = lab.arm.setup.with_untracked(|s| {
             s.as_ref()
@@ -335,6 +382,16 @@ pub fn ArmControls() -> impl IntoView {
                     {move || scenarios().iter().map(|&n| view! { <option value=n>{format!("{n}: {}", scenario_text(n))}</option> }).collect_view()}
                 </select>
             </div>
+            <div class="row">
+                <label for="arm-controller-kind">"Controller"</label>
+                <select id="arm-controller-kind" data-arm-choice="controller.kind" prop:value=kind
+                    on:change=move |ev| apply(lab, runner, "controller.kind", serde_json::Value::String(event_target_value(&ev)))>
+                    {KINDS.iter().map(|&(v, t)| view! { <option value=v>{t}</option> }).collect_view()}
+                </select>
+            </div>
+            <p class="hint" id="arm-classical-note" hidden=move || !lab.arm.setup.with(|s| s.as_ref().is_some_and(classical))>
+                "Classical (§19): no filter, so Md and the gains of (47) do not act; the arm shows its own mass."
+            </p>
             {(0..3).map(|i| view! {
                 <ArmSliderRow index=i/>
                 <details class="axes"><summary>"per axis"</summary>
@@ -349,7 +406,9 @@ pub fn ArmControls() -> impl IntoView {
             </div>
             <div class="buttons">
                 <button id="arm-export-csv" title="Byte for byte impedance-lab run --csv" on:click=move |_| export_csv(lab, false)>"Export CSV"</button>
-                <button id="arm-export-csv-terms" on:click=move |_| export_csv(lab, true)>"CSV with the terms of (47)"</button>
+                <button id="arm-export-csv-terms" on:click=move |_| export_csv(lab, true)>
+                    {move || if lab.arm.setup.with(|s| s.as_ref().is_some_and(classical)) { "CSV with the terms of §19" } else { "CSV with the terms of (47)" }}
+                </button>
                 <button id="arm-export-json" on:click=move |_| {
                     let text = lab.arm.setup.with_untracked(|s| s.as_ref().map(|s| s.params.to_json()));
                     if let Some(t) = text {

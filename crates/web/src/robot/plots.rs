@@ -34,6 +34,9 @@ pub enum ArmPlot {
     Terms,
 }
 
+/// The terms plot's title under the classical law (docs/model.md §19).
+pub const CLASSICAL_TERMS_TITLE: &str = "Terms of the classical law (§19), norm over joints";
+
 /// The joints' colours, cycled.
 const JOINTS: [Rgb; 7] = [
     palette::BLUE,
@@ -295,14 +298,26 @@ impl ArmPlot {
             }
             ArmPlot::Terms => {
                 c.y_label = "|term| (N m)".into();
-                let terms = [
-                    ("tm", "W p̂ (model)", palette::BLUE),
-                    ("tf", "force map", palette::ORANGE),
-                    ("tg", "γ M̂ S_q", palette::GREEN),
-                    ("u", "u (robust)", palette::RED),
-                    ("ur", "u_r", palette::PURPLE),
-                ];
-                for (p, label, color) in terms {
+                // The classical law's run records its three terms in place of (47)'s five
+                // (docs/model.md §19, `tk` being its alone).
+                let classical = run.col("tk1").is_some();
+                let terms: &[(&str, &str, Rgb)] = if classical {
+                    c.title = CLASSICAL_TERMS_TITLE.into();
+                    &[
+                        ("tm", "Ĉ q̇ + Ĝ (model)", palette::BLUE),
+                        ("tk", "Jᵀ F (spring, damper)", palette::ORANGE),
+                        ("tn", "null space", palette::GREEN),
+                    ]
+                } else {
+                    &[
+                        ("tm", "W p̂ (model)", palette::BLUE),
+                        ("tf", "force map", palette::ORANGE),
+                        ("tg", "γ M̂ S_q", palette::GREEN),
+                        ("u", "u (robust)", palette::RED),
+                        ("ur", "u_r", palette::PURPLE),
+                    ]
+                };
+                for &(p, label, color) in terms {
                     let s: Vec<String> = (1..=run.n).map(|j| format!("{p}{j}")).collect();
                     let names: Vec<&str> = s.iter().map(String::as_str).collect();
                     c.lines.push(line(label, color, &norms(&names, 1.0), false));
@@ -373,6 +388,41 @@ mod tests {
         let z = ArmPlot::Z.chart(&run, None, 200);
         let last = z.lines[2].points.last().unwrap().1;
         assert!((last - run.series("x3").last().unwrap() * 1e3).abs() < 1e-9);
+    }
+
+    #[test]
+    fn the_classical_law_s_terms_are_its_three_norms() {
+        let mut p = ArmParams::preset("panda-free").unwrap();
+        p.sim.duration = 0.05;
+        p.controller.kind = impedance_core::params::ControllerKind::Classical;
+        let run = simulate_arm(&p, None).unwrap();
+        let c = ArmPlot::Terms.chart(&run, None, 10_000);
+        assert_eq!(c.title, CLASSICAL_TERMS_TITLE);
+        let labels: Vec<&str> = c.lines.iter().map(|l| l.label.as_str()).collect();
+        assert_eq!(
+            labels,
+            ["Ĉ q̇ + Ĝ (model)", "Jᵀ F (spring, damper)", "null space"]
+        );
+        // Each line is the norm over the joints of its columns (the last sample, not downsampled
+        // away at 10,000 columns for 51 samples).
+        for (line, prefix) in c.lines.iter().zip(["tm", "tk", "tn"]) {
+            let s: Vec<String> = (1..=7).map(|j| format!("{prefix}{j}")).collect();
+            let names: Vec<&str> = s.iter().map(String::as_str).collect();
+            let want = *norms(&run, &names, 1.0).last().unwrap();
+            let got = line.points.last().unwrap().1;
+            assert!(
+                (got - want).abs() <= 1e-12 * want.max(1.0),
+                "{prefix}: {got} {want}"
+            );
+        }
+        assert!(
+            c.lines[1].points.iter().any(|p| p.1 > 0.0),
+            "the spring acts"
+        );
+        p.controller.kind = impedance_core::params::ControllerKind::Robust;
+        let robust = ArmPlot::Terms.chart(&simulate_arm(&p, None).unwrap(), None, 200);
+        assert_eq!(robust.lines.len(), 5);
+        assert_eq!(robust.title, ArmPlot::Terms.title());
     }
 
     #[test]
