@@ -460,6 +460,43 @@ for (const [w, h] of [[1600, 1000], [1280, 720], [1024, 768], [390, 844]]) {
   });
 }
 
+/** The run on screen's parameters as { 'dotted.path[i]': value }, every leaf (a URDF arm's). */
+async function armParams(page) {
+  const sections = ['robot', 'plant', 'estimate', 'impedance', 'controller', 'wall', 'push', 'trajectory', 'sim', 'sensor'];
+  const tree = await page.evaluate((s) => Object.fromEntries(s.map((k) => [k, JSON.parse(window.__impedanceLab.shownParam(k))])), sections);
+  const out = {};
+  const walk = (v, p) => {
+    if (Array.isArray(v)) v.forEach((x, i) => walk(x, `${p}[${i}]`));
+    else if (v !== null && typeof v === 'object') for (const [k, x] of Object.entries(v)) walk(x, p ? `${p}.${k}` : k);
+    else out[p] = v;
+  };
+  walk(tree, '');
+  return out;
+}
+
+/** Moves the arm's slider `param` to `value` and returns the parameters of the run on screen that changed. */
+async function moveArm(page, param, value) {
+  const before = await armParams(page);
+  const n = await armRuns(page);
+  await page.locator(`input[data-arm-param="${param}"]`).fill(String(value));
+  await armSettled(page, n);
+  const after = await armParams(page);
+  return Object.keys(after).filter((k) => JSON.stringify(after[k]) !== JSON.stringify(before[k]));
+}
+
+/** The exported run's rows as objects of numbers. */
+async function armCsv(page) {
+  const lines = (await download(page, '#arm-export-csv')).bytes.toString('utf8').trim().split('\n');
+  const head = lines[0].split(',');
+  return lines.slice(1).map((l) => Object.fromEntries(l.split(',').map((v, i) => [head[i], Number(v)])));
+}
+
+/** |e_o| in mrad at the sample nearest `t`. */
+const eoAt = (rows, t) => {
+  const r = rows.reduce((a, b) => (Math.abs(b.t - t) < Math.abs(a.t - t) ? b : a));
+  return Math.hypot(r.eo1, r.eo2, r.eo3) * 1e3;
+};
+
 test('the classical law on the Panda: picked on the page, in the URL, its terms plotted, its CSV the CLI\'s', { timeout: 4 * T_RUN }, async () => {
   const expected = await cliRun('panda-free', [['controller.kind', 'classical']], ['csv', 'csvTerms']);
   const { page, context, log } = await openPage(browser, '?robot.model=panda&scenario=panda-free');
@@ -499,6 +536,58 @@ test('the classical law on the Panda: picked on the page, in the URL, its terms 
     assert.equal(await page.inputValue('#arm-controller-kind'), 'classical');
     await page.locator('#arm-controller-kind').scrollIntoViewIfNeeded();
     await shot(page, 'panda-classical');
+    assert.deepEqual(log.pageErrors, []);
+  } finally {
+    await context.close();
+  }
+});
+
+test('the rotational sliders and the torque push: each changes exactly its own parameter, and the orientation plot', { timeout: 8 * T_RUN }, async () => {
+  // Held still, no payload: the tool's orientation answers the torque alone.
+  const q = query([['robot.model', 'panda'], ['scenario', 'panda-free'], ['trajectory.amplitude', '[0,0,0]'], ['plant.payload_mass', '0']]);
+  const { page, context, log } = await openPage(browser, q);
+  const orientation = () => page.evaluate(() => document.querySelector('canvas[data-arm-plot="orientation"]').toDataURL());
+  try {
+    await armSettled(page);
+    // The push beside its force: 0.5 N m about z from 0.5 s to the end.
+    await page.click('#arm-push summary');
+    assert.deepEqual(await moveArm(page, 'push.torque[2]', 0.5), ['push.torque[2]']);
+    assert.deepEqual(await moveArm(page, 'push.start', 0.5), ['push.start']);
+    let plot = await orientation();
+    assert.deepEqual(await moveArm(page, 'push.duration', 4.5), ['push.duration']);
+    assert.notEqual(await orientation(), plot, 'the torque push shows on the orientation plot');
+    // One slider for the three axes; the per-axis sliders one click away.
+    plot = await orientation();
+    const soft = await armCsv(page);
+    assert.deepEqual(await moveArm(page, 'impedance.rot_stiffness', 40), ['impedance.rot_stiffness[0]', 'impedance.rot_stiffness[1]', 'impedance.rot_stiffness[2]']);
+    assert.notEqual(await orientation(), plot, 'K_o changes the orientation plot');
+    const stiff = await armCsv(page);
+    const peak = (rows) => Math.max(...rows.map((r) => Math.hypot(r.eo1, r.eo2, r.eo3)));
+    assert.notEqual(peak(stiff), peak(soft), 'K_o changes e_o');
+    plot = await orientation();
+    assert.deepEqual(await moveArm(page, 'impedance.rot_mass', 0.5), ['impedance.rot_mass[0]', 'impedance.rot_mass[1]', 'impedance.rot_mass[2]']);
+    assert.notEqual(await orientation(), plot, 'M_o changes the orientation plot');
+    assert.deepEqual(await moveArm(page, 'controller.null_stiffness', 20), ['controller.null_stiffness']);
+    // Under §19 the rotational spring acts on e_o = sin θ k against R_d: at rest K_o |e_o| = T.
+    let n = await armRuns(page);
+    await page.selectOption('#arm-controller-kind', 'classical');
+    await armSettled(page, n);
+    const at40 = eoAt(await armCsv(page), 4.9);
+    assert.ok(Math.abs(at40 - 1e3 * (0.5 / 40)) < 0.05 * 12.5, `|e_o| at K_o = 40: ${at40} mrad`);
+    assert.deepEqual(await moveArm(page, 'impedance.rot_stiffness', 10), ['impedance.rot_stiffness[0]', 'impedance.rot_stiffness[1]', 'impedance.rot_stiffness[2]']);
+    const at10 = eoAt(await armCsv(page), 4.9);
+    assert.ok(Math.abs(at10 - 1e3 * (0.5 / 10)) < 0.05 * 50, `|e_o| at K_o = 10: ${at10} mrad`);
+    // The per-axis sliders, one click away. (A high B_o on the wrist's small inertia needs a
+    // shorter step under §19 than the scenario's 1 ms: B_o,z = 20 chatters there, 3 does not.)
+    const perAxis = 'input[data-arm-param="impedance.rot_damping[2]"]';
+    assert.ok(await page.locator(perAxis).isHidden(), 'the per-axis slider is folded away');
+    await page.click(`details:has(${perAxis}) summary`);
+    plot = await orientation();
+    assert.deepEqual(await moveArm(page, 'impedance.rot_damping[2]', 3), ['impedance.rot_damping[2]']);
+    assert.notEqual(await orientation(), plot, 'B_o z changes the orientation plot');
+    assert.deepEqual(await moveArm(page, 'controller.null_damping', 12), ['controller.null_damping']);
+    await page.locator('#arm-push').scrollIntoViewIfNeeded();
+    await shot(page, 'panda-rotational');
     assert.deepEqual(log.pageErrors, []);
   } finally {
     await context.close();

@@ -17,10 +17,28 @@ use crate::robot::setup::{scenario_text, ArmSetup, Robot, UrdfFile, CHOICES};
 use crate::robot::view3d::Preset;
 use crate::robot::{loop_of, url};
 use crate::state::{use_lab, Lab};
+use impedance_core::arm::Task;
 use impedance_core::params::ControllerKind;
 
+/// When a slider of a URDF arm is offered.
+#[derive(Clone, Copy, PartialEq, Eq)]
+enum When {
+    /// Always.
+    Always,
+    /// With the table (or wall) on.
+    Wall,
+    /// Under the laws with the filter and (47)'s gains: robust and adaptive.
+    Filtered,
+    /// With a pose task (the rotational impedance acts on the orientation rows).
+    Pose,
+    /// On a redundant arm (fewer task rows than joints): the null space.
+    Redundant,
+    /// On a redundant arm under the classical law (its null-space damping).
+    RedundantClassical,
+}
+
 /// A slider of a URDF arm: dotted path, label, unit, range, step; `axes`: one slider sets the
-/// three translational axes, each one click away.
+/// three axes, each one click away.
 struct ArmSlider {
     path: &'static str,
     label: &'static str,
@@ -29,8 +47,10 @@ struct ArmSlider {
     max: f64,
     step: f64,
     axes: bool,
+    when: When,
 }
 
+#[allow(clippy::too_many_arguments)]
 const fn s(
     path: &'static str,
     label: &'static str,
@@ -39,6 +59,7 @@ const fn s(
     max: f64,
     step: f64,
     axes: bool,
+    when: When,
 ) -> ArmSlider {
     ArmSlider {
         path,
@@ -48,11 +69,16 @@ const fn s(
         max,
         step,
         axes,
+        when,
     }
 }
 
-/// The URDF arm's sliders.
-const SLIDERS: [ArmSlider; 12] = [
+/// The first sliders, each with its per-axis sliders one click away: the translational and the
+/// rotational impedance (docs/model.md §18.6).
+const AXES: usize = 6;
+
+/// The URDF arm's sliders: the [`AXES`] impedance sliders first, then the rest.
+const SLIDERS: [ArmSlider; 16] = [
     s(
         "impedance.stiffness",
         "Kd, stiffness",
@@ -61,6 +87,7 @@ const SLIDERS: [ArmSlider; 12] = [
         2000.0,
         10.0,
         true,
+        When::Always,
     ),
     s(
         "impedance.damping",
@@ -70,8 +97,48 @@ const SLIDERS: [ArmSlider; 12] = [
         400.0,
         1.0,
         true,
+        When::Always,
     ),
-    s("impedance.mass", "Md, mass", "kg", 0.1, 20.0, 0.1, true),
+    s(
+        "impedance.mass",
+        "Md, mass",
+        "kg",
+        0.1,
+        20.0,
+        0.1,
+        true,
+        When::Filtered,
+    ),
+    s(
+        "impedance.rot_stiffness",
+        "Kd rotational, stiffness",
+        "N m/rad",
+        0.0,
+        300.0,
+        1.0,
+        true,
+        When::Pose,
+    ),
+    s(
+        "impedance.rot_damping",
+        "Bd rotational, damping",
+        "N m s/rad",
+        0.0,
+        60.0,
+        0.5,
+        true,
+        When::Pose,
+    ),
+    s(
+        "impedance.rot_mass",
+        "Md rotational, inertia",
+        "kg m²",
+        0.01,
+        2.0,
+        0.01,
+        true,
+        When::Pose,
+    ),
     s(
         "controller.null_stiffness",
         "k_null, null-space stiffness",
@@ -80,12 +147,68 @@ const SLIDERS: [ArmSlider; 12] = [
         50.0,
         0.5,
         false,
+        When::Redundant,
     ),
-    s("controller.gamma", "γ", "1/s", 1.0, 200.0, 1.0, false),
-    s("controller.alpha", "α", "1/s", 1.0, 300.0, 1.0, false),
-    s("controller.rho", "ρ", "", 0.0, 1.0, 0.01, false),
-    s("controller.lambda", "λ", "", 1.0, 100.0, 1.0, false),
-    s("controller.eta", "η", "N m", 0.0, 20.0, 0.1, false),
+    s(
+        "controller.null_damping",
+        "d_null, null-space damping",
+        "N m s/rad",
+        0.0,
+        50.0,
+        0.5,
+        false,
+        When::RedundantClassical,
+    ),
+    s(
+        "controller.gamma",
+        "γ",
+        "1/s",
+        1.0,
+        200.0,
+        1.0,
+        false,
+        When::Filtered,
+    ),
+    s(
+        "controller.alpha",
+        "α",
+        "1/s",
+        1.0,
+        300.0,
+        1.0,
+        false,
+        When::Filtered,
+    ),
+    s(
+        "controller.rho",
+        "ρ",
+        "",
+        0.0,
+        1.0,
+        0.01,
+        false,
+        When::Filtered,
+    ),
+    s(
+        "controller.lambda",
+        "λ",
+        "",
+        1.0,
+        100.0,
+        1.0,
+        false,
+        When::Filtered,
+    ),
+    s(
+        "controller.eta",
+        "η",
+        "N m",
+        0.0,
+        20.0,
+        0.1,
+        false,
+        When::Filtered,
+    ),
     s(
         "plant.payload_mass",
         "payload mass (unknown to the controller)",
@@ -94,6 +217,7 @@ const SLIDERS: [ArmSlider; 12] = [
         5.0,
         0.05,
         false,
+        When::Always,
     ),
     s(
         "wall.stiffness",
@@ -103,23 +227,135 @@ const SLIDERS: [ArmSlider; 12] = [
         20000.0,
         100.0,
         false,
+        When::Wall,
     ),
-    s("wall.point[2]", "table height", "m", 0.2, 0.7, 0.005, false),
+    s(
+        "wall.point[2]",
+        "table height",
+        "m",
+        0.2,
+        0.7,
+        0.005,
+        false,
+        When::Wall,
+    ),
+];
+
+/// The push on the tool (docs/model.md §§14, 18.5): its force and torque per world axis, then
+/// its start and duration.
+const PUSH: [ArmSlider; 8] = [
+    s(
+        "push.force[0]",
+        "force x",
+        "N",
+        -50.0,
+        50.0,
+        0.5,
+        false,
+        When::Always,
+    ),
+    s(
+        "push.force[1]",
+        "force y",
+        "N",
+        -50.0,
+        50.0,
+        0.5,
+        false,
+        When::Always,
+    ),
+    s(
+        "push.force[2]",
+        "force z",
+        "N",
+        -50.0,
+        50.0,
+        0.5,
+        false,
+        When::Always,
+    ),
+    s(
+        "push.torque[0]",
+        "torque x",
+        "N m",
+        -5.0,
+        5.0,
+        0.05,
+        false,
+        When::Always,
+    ),
+    s(
+        "push.torque[1]",
+        "torque y",
+        "N m",
+        -5.0,
+        5.0,
+        0.05,
+        false,
+        When::Always,
+    ),
+    s(
+        "push.torque[2]",
+        "torque z",
+        "N m",
+        -5.0,
+        5.0,
+        0.05,
+        false,
+        When::Always,
+    ),
+    s(
+        "push.start",
+        "from",
+        "s",
+        0.0,
+        5.0,
+        0.05,
+        false,
+        When::Always,
+    ),
+    s(
+        "push.duration",
+        "for",
+        "s",
+        0.0,
+        5.0,
+        0.05,
+        false,
+        When::Always,
+    ),
 ];
 
 /// The kinds of law a URDF arm runs: `(controller.kind, text)`, as the planar page offers them.
 const KINDS: [(&str, &str); 3] = [
-    ("robust", "robust (47): fixed η"),
-    ("adaptive", "adaptive robust (57): η̂ estimated"),
-    (
-        "classical",
-        "classical impedance (§19): Jᵀ(Kd e + Bd ė) + Ĉq̇ + Ĝ, no filter",
-    ),
+    ("robust", "robust (47)"),
+    ("adaptive", "adaptive robust (57)"),
+    ("classical", "classical (§19), no filter"),
 ];
 
 /// Whether the setup runs the classical law (docs/model.md §19).
 fn classical(s: &ArmSetup) -> bool {
     s.params.controller.kind == ControllerKind::Classical
+}
+
+/// Whether a slider is offered for the setup in force; `n`: the joints of the run on screen
+/// (`None` before the first: everything the setup allows is offered).
+fn offered(when: When, s: &ArmSetup, n: Option<usize>) -> bool {
+    let task = |n: usize| {
+        s.params
+            .robot
+            .task
+            .unwrap_or(if n >= 6 { Task::Pose } else { Task::Position })
+    };
+    let redundant = n.is_none_or(|n| task(n).dim() < n);
+    match when {
+        When::Always => true,
+        When::Wall => s.params.wall.enabled,
+        When::Filtered => !classical(s),
+        When::Pose => n.is_none_or(|n| task(n) == Task::Pose),
+        When::Redundant => redundant,
+        When::RedundantClassical => redundant && classical(s),
+    }
 }
 
 /// Sets `path` of the setup in force to `value`: the run follows, an error (the core's words)
@@ -253,12 +489,12 @@ pub fn RobotPicker() -> impl IntoView {
     }
 }
 
-/// One slider of the URDF arm.
+/// One slider of the URDF arm: `sl` one of [`SLIDERS`] or [`PUSH`], on `axis` (one of three)
+/// of an `axes` slider.
 #[component]
-fn ArmSliderRow(index: usize, #[prop(optional)] axis: Option<usize>) -> impl IntoView {
+fn ArmSliderRow(sl: &'static ArmSlider, #[prop(optional)] axis: Option<usize>) -> impl IntoView {
     let lab = use_lab();
     let runner = use_arm_runner();
-    let sl = &SLIDERS[index];
     let path: String = match axis {
         Some(a) => format!("{}[{a}]", sl.path),
         None => sl.path.to_string(),
@@ -294,29 +530,21 @@ fn ArmSliderRow(index: usize, #[prop(optional)] axis: Option<usize>) -> impl Int
         };
         apply(lab, runner, &p2, value);
     };
-    let wall = sl.path.starts_with("wall.");
-    // The gains of (47) do not act under the classical law (docs/model.md §19).
-    let gain = matches!(
-        sl.path,
-        "controller.gamma"
-            | "controller.alpha"
-            | "controller.rho"
-            | "controller.lambda"
-            | "controller.eta"
-    );
-    let torque = sl.path == "controller.null_stiffness";
+    // The null-space stiffness keeps its name under every law, in its law's unit (§18.11).
     let unit = move || {
-        if torque && lab.arm.setup.with(|s| s.as_ref().is_some_and(classical)) {
+        let torque = sl.path == "controller.null_stiffness"
+            && lab.arm.setup.with(|s| s.as_ref().is_some_and(classical));
+        if torque {
             "N m/rad"
         } else {
             sl.unit
         }
     };
     let hidden = move || {
-        lab.arm.setup.with(|s| {
-            s.as_ref()
-                .is_none_or(|s| (wall && !s.params.wall.enabled) || (gain && classical(s)))
-        })
+        let n = lab.arm.shown.with(|s| s.as_ref().map(|s| s.model.n()));
+        !lab.arm
+            .setup
+            .with(|s| s.as_ref().is_some_and(|s| offered(sl.when, s, n)))
     };
     let id = format!("arm-{}", path.replace(['.', '[', ']'], "-"));
     view! {
@@ -392,13 +620,22 @@ pub fn ArmControls() -> impl IntoView {
             <p class="hint" id="arm-classical-note" hidden=move || !lab.arm.setup.with(|s| s.as_ref().is_some_and(classical))>
                 "Classical (§19): no filter, so Md and the gains of (47) do not act; the arm shows its own mass."
             </p>
-            {(0..3).map(|i| view! {
-                <ArmSliderRow index=i/>
-                <details class="axes"><summary>"per axis"</summary>
-                    <ArmSliderRow index=i axis=0/> <ArmSliderRow index=i axis=1/> <ArmSliderRow index=i axis=2/>
-                </details>
+            {SLIDERS[..AXES].iter().map(|sl| {
+                let hidden = move || {
+                    let n = lab.arm.shown.with(|s| s.as_ref().map(|s| s.model.n()));
+                    !lab.arm.setup.with(|s| s.as_ref().is_some_and(|s| offered(sl.when, s, n)))
+                };
+                view! {
+                    <ArmSliderRow sl=sl/>
+                    <details class="axes" hidden=hidden><summary>"per axis"</summary>
+                        <ArmSliderRow sl=sl axis=0/> <ArmSliderRow sl=sl axis=1/> <ArmSliderRow sl=sl axis=2/>
+                    </details>
+                }
             }).collect_view()}
-            {(3..SLIDERS.len()).map(|i| view! { <ArmSliderRow index=i/> }).collect_view()}
+            {SLIDERS[AXES..].iter().map(|sl| view! { <ArmSliderRow sl=sl/> }).collect_view()}
+            <details class="axes arm-push" id="arm-push"><summary>"Push on the tool: force and torque"</summary>
+                {PUSH.iter().map(|sl| view! { <ArmSliderRow sl=sl/> }).collect_view()}
+            </details>
             <div class="buttons">
                 <button id="arm-reset" on:click=reset>"Reset to the scenario"</button>
                 <button id="arm-pin" on:click=move |_| lab.arm.ghost.set(lab.arm.shown.get_untracked())>"Pin as ghost"</button>
@@ -642,4 +879,61 @@ pub fn ArmPane() -> impl IntoView {
 /// The URL fields of the arm (for the one URL writer).
 pub fn url_text(lab: Lab) -> Option<String> {
     lab.arm.setup.with(|s| s.as_ref().map(url::write))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_sliders_follow_the_law_the_task_and_the_redundancy() {
+        let panda = ArmSetup::default_of(Robot::Panda).unwrap();
+        let classical = panda
+            .with("controller.kind", serde_json::json!("classical"))
+            .unwrap();
+        let ur5 = ArmSetup::default_of(Robot::Ur5).unwrap();
+        let position = panda
+            .with("robot.task", serde_json::json!("position"))
+            .unwrap();
+        let table = ArmSetup::new(Robot::Panda, "panda-table", Vec::new()).unwrap();
+        // (setup, joints on screen, [Filtered, Pose, Redundant, RedundantClassical, Wall])
+        let cases = [
+            (&panda, Some(7), [true, true, true, false, false]),
+            (&classical, Some(7), [false, true, true, true, false]),
+            (&ur5, Some(6), [true, true, false, false, false]),
+            (&position, Some(7), [true, false, true, false, false]),
+            (&table, Some(7), [true, true, true, false, true]),
+            (&classical, None, [false, true, true, true, false]),
+        ];
+        for (s, n, want) in cases {
+            let got = [
+                When::Filtered,
+                When::Pose,
+                When::Redundant,
+                When::RedundantClassical,
+                When::Wall,
+            ]
+            .map(|w| offered(w, s, n));
+            assert_eq!(got, want, "{:?} {n:?}", s.sets);
+            assert!(offered(When::Always, s, n));
+        }
+        // Every slider's path is a parameter of the arm, and each range lies within the core's.
+        for sl in SLIDERS.iter().chain(&PUSH) {
+            let path = if sl.axes {
+                format!("{}[0]", sl.path)
+            } else {
+                sl.path.to_string()
+            };
+            assert!(panda.value(&path).is_some(), "{path}");
+            for v in [sl.min, sl.max] {
+                let value = if sl.axes {
+                    serde_json::json!([v, v, v])
+                } else {
+                    serde_json::json!(v)
+                };
+                assert!(panda.with(sl.path, value).is_ok(), "{} = {v}", sl.path);
+            }
+        }
+        assert_eq!(SLIDERS[..AXES].iter().filter(|s| s.axes).count(), AXES);
+    }
 }

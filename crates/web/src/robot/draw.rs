@@ -102,7 +102,12 @@ impl ArmDraw {
                 if w <= 0.0 {
                     continue;
                 }
-                let chart = k.chart(&shown.run, ghost.as_ref().map(|g| &g.run), w as usize);
+                let chart = k.chart_with(
+                    &shown.run,
+                    &shown.model,
+                    ghost.as_ref().map(|g| &g.run),
+                    w as usize,
+                );
                 if let Err(e) = draw::chart(c, &chart, Style::screen(dpr)) {
                     web_sys::console::warn_1(&format!("arm plot {}: {e}", k.name()).into());
                 }

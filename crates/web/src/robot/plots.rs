@@ -2,7 +2,9 @@
 //! the planar arm's plots for n joints and three task axes (docs/model.md §18), read from the
 //! run's columns ([`ArmRun::series`]).
 
+use impedance_core::arm::task::vee_skew;
 use impedance_core::arm::ArmRun;
+use impedance_core::multibody::{Data, Model};
 use impedance_core::palette::{self, Rgb};
 use impedance_plot::{Chart, Line};
 
@@ -104,7 +106,19 @@ impl ArmPlot {
 
     /// Its chart of `run`, at most `columns` points wide per line (a grey ghost under it).
     pub fn chart(self, run: &ArmRun, ghost: Option<&ArmRun>, columns: usize) -> Chart {
-        self.chart_over(run, ghost, None, columns)
+        self.chart_over(run, None, ghost, None, columns)
+    }
+
+    /// [`ArmPlot::chart`] with the run's arm `model`: the orientation plot adds the tool's turn
+    /// away from the desired orientation ([`turn_mrad`]).
+    pub fn chart_with(
+        self,
+        run: &ArmRun,
+        model: &Model,
+        ghost: Option<&ArmRun>,
+        columns: usize,
+    ) -> Chart {
+        self.chart_over(run, Some(model), ghost, None, columns)
     }
 
     /// The hands-on mode's scrolling chart: the last `window` seconds of the live loop's samples
@@ -116,7 +130,7 @@ impl ArmPlot {
             _ => 0.0,
         };
         let span = live_span(now, window);
-        let mut c = self.chart_over(run, None, Some(span), columns);
+        let mut c = self.chart_over(run, None, None, Some(span), columns);
         c.x_range = Some(span);
         // Drawn every few frames: the series solid (as the planar arm's scrolling plots; a
         // dashed polyline is drawn dash by dash), and the effort limits beyond the y range left
@@ -145,6 +159,7 @@ impl ArmPlot {
     fn chart_over(
         self,
         run: &ArmRun,
+        model: Option<&Model>,
         ghost: Option<&ArmRun>,
         span: Option<(f64, f64)>,
         columns: usize,
@@ -213,6 +228,12 @@ impl ArmPlot {
                 let n = norms(&["eo1", "eo2", "eo3"], 1e3);
                 c.lines
                     .push(line("|e_o| = |sin θ k|", palette::MEASURED, &n, false));
+                if let Some(m) = model {
+                    let turn = turn_mrad(run, m);
+                    let turn = &turn[rows.start.min(turn.len())..rows.end.min(turn.len())];
+                    c.lines
+                        .push(line("turn from R_d", palette::SECOND, turn, true));
+                }
             }
             ArmPlot::Force => {
                 c.y_label = "Fe (N)".into();
@@ -328,6 +349,37 @@ impl ArmPlot {
     }
 }
 
+/// The tool's turn away from the desired orientation at every sample, mrad: `|vee(E - E^T)/2|`
+/// with `E = R_d R^T` (the measure of `e_o`, docs/model.md §18.6), `R_d` the tool's rotation at
+/// the first sample (the start's, held). `e_o` is the error from the modified target `R̃_d`,
+/// which (47) keeps small while the rotational filter lets the target yield to a torque: this is
+/// where `impedance.rot_*` shows (at rest `T / K_o`). Empty when a sample's `q` is missing.
+pub fn turn_mrad(run: &ArmRun, model: &Model) -> Vec<f64> {
+    let cols: Vec<usize> = (1..=run.n)
+        .filter_map(|j| run.col(&format!("q{j}")))
+        .collect();
+    if cols.len() != run.n || run.is_empty() {
+        return Vec::new();
+    }
+    let mut data = Data::new(model);
+    let mut q = vec![0.0; run.n];
+    let mut r_d = None;
+    let mut out = Vec::with_capacity(run.len());
+    for i in 0..run.len() {
+        let row = run.row(i);
+        for (slot, &c) in q.iter_mut().zip(&cols) {
+            *slot = row[c];
+        }
+        if model.forward(&mut data, &q).is_err() {
+            return Vec::new();
+        }
+        let r = data.tool.e;
+        let r_d = *r_d.get_or_insert(r);
+        out.push(vee_skew(&(r_d * r.transpose())).norm() * 1e3);
+    }
+    out
+}
+
 /// The rows of `run` whose time lies within `span` (every row when `None`).
 fn rows_within(run: &ArmRun, span: Option<(f64, f64)>) -> Range<usize> {
     let (Some((t0, t1)), Some(c)) = (span, run.col("t")) else {
@@ -423,6 +475,34 @@ mod tests {
         let robust = ArmPlot::Terms.chart(&simulate_arm(&p, None).unwrap(), None, 200);
         assert_eq!(robust.lines.len(), 5);
         assert_eq!(robust.title, ArmPlot::Terms.title());
+    }
+
+    #[test]
+    fn the_turn_from_r_d_follows_the_rotational_stiffness() {
+        // A torque about z held for 2 s of 3: at rest the filter turns the target by T / K_o,
+        // and (47) keeps the tool on it (docs/model.md §18.6).
+        let turn_at = |k: f64| {
+            let mut p = ArmParams::preset("panda-free").unwrap();
+            p.trajectory.amplitude = [0.0; 3];
+            p.sim.duration = 2.0;
+            p.push.torque = [0.0, 0.0, 0.5];
+            p.push.start = 0.0;
+            p.push.duration = 2.0;
+            p.impedance.rot_stiffness = [k; 3];
+            p.impedance.rot_damping = [2.0 * (0.1f64 * k).sqrt() * 3.0; 3];
+            let lp = crate::robot::loop_of(&p, None).unwrap();
+            let run = simulate_arm(&p, None).unwrap();
+            let turn = turn_mrad(&run, lp.model());
+            assert_eq!(turn.len(), run.len());
+            assert_eq!(turn[0], 0.0);
+            let c = ArmPlot::Orientation.chart_with(&run, lp.model(), None, 100);
+            assert_eq!(c.lines.len(), 2);
+            *turn.last().unwrap()
+        };
+        let (soft, stiff) = (turn_at(10.0), turn_at(40.0));
+        // sin(0.05 rad) = 49.98 mrad and sin(0.0125) = 12.5 mrad, within the settling left.
+        assert!((soft - 50.0).abs() < 3.0, "{soft}");
+        assert!((stiff - 12.5).abs() < 1.0, "{stiff}");
     }
 
     #[test]
