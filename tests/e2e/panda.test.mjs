@@ -593,3 +593,45 @@ test('the rotational sliders and the torque push: each changes exactly its own p
     await context.close();
   }
 });
+
+test('the Sweep panel of the Panda: a 3-run grid on the workers equals impedance-lab sweep --grid', { timeout: 4 * T_RUN }, async () => {
+  const grid = 'plant.payload_mass=0:2:3';
+  const dir = mkdtempSync(path.join(os.tmpdir(), 'impedance-arm-sweep-'));
+  const { page, context, log } = await openPage(browser, '?robot.model=panda&scenario=panda-free');
+  try {
+    const out = path.join(dir, 'sweep.csv');
+    execFileSync(process.env.IMPEDANCE_CLI, ['sweep', '--scenario', 'panda-free', '--grid', grid, '--out', out], { stdio: ['ignore', 'ignore', 'inherit'] });
+    const expected = readFileSync(out);
+    await armSettled(page);
+    await page.locator('#arm-sweep').scrollIntoViewIfNeeded();
+    await page.selectOption('#arm-sweep-path', 'plant.payload_mass');
+    const type = (sel, v) => page.evaluate(([s, x]) => {
+      const el = document.querySelector(s);
+      el.value = x;
+      el.dispatchEvent(new Event('change', { bubbles: true }));
+    }, [sel, v]);
+    await type('#arm-sweep-start', '0');
+    await type('#arm-sweep-stop', '2');
+    await type('#arm-sweep-count', '3');
+    await page.click('#arm-sweep-run');
+    await page.waitForFunction(() => ['done', 'failed'].includes(window.__impedanceLab.armSweep.state), null, { timeout: 3 * T_RUN });
+    const s = await page.evaluate(() => ({ ...window.__impedanceLab.armSweep, csv: window.__impedanceLab.armSweep.csv() }));
+    assert.equal(s.state, 'done', s.message);
+    assert.deepEqual([s.done, s.total], [3, 3]);
+    assert.equal(s.csv, expected.toString('utf8'), `the page's sweep CSV differs from the CLI's at ${firstDifference(Buffer.from(s.csv), expected)}`);
+    // The metric column on the page is the CLI's, run by run (and it varies with the payload).
+    const head = expected.toString('utf8').split('\n')[0].split(',');
+    const at = head.indexOf('max_error_after_50ms_mm');
+    const want = expected.toString('utf8').trim().split('\n').slice(1).map((l) => l.split(',')[at]);
+    const shown = await page.$$eval('#arm-sweep-table tbody tr td:nth-child(2)', (t) => t.map((x) => x.textContent));
+    assert.deepEqual(shown, want);
+    assert.equal(new Set(want).size, 3, `the payload changes the metric: ${want}`);
+    const got = await download(page, '#arm-sweep-csv');
+    assert.ok(got.bytes.equals(expected), 'the exported CSV is the CLI\'s');
+    await shot(page, 'panda-sweep');
+    assert.deepEqual(log.pageErrors, []);
+  } finally {
+    rmSync(dir, { recursive: true, force: true });
+    await context.close();
+  }
+});

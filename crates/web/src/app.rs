@@ -18,6 +18,7 @@ use crate::query;
 use crate::render::{Reason, Render};
 use crate::robot::draw::ArmDraw;
 use crate::robot::runner::ArmRunner;
+use crate::robot::sweep::ArmSweeper;
 use crate::runner::Runner;
 use crate::state::{Lab, PageMode};
 use crate::sweep::{self, Sweeper};
@@ -57,6 +58,7 @@ pub fn start() {
         let sweeper = Sweeper::new(lab, runner, frames, canvases, sweep_settings);
         let arm_runner = ArmRunner::new(lab, frames);
         let arm_draw = ArmDraw::install(lab, frames, canvases);
+        let arm_sweeper = ArmSweeper::new();
         lab.provide();
         frames.provide();
         canvases.provide();
@@ -67,6 +69,7 @@ pub fn start() {
         sweeper.provide();
         arm_runner.provide();
         provide_context(arm_draw);
+        arm_sweeper.provide();
         lab.present.set(page.present);
         let address = Address::install(lab, sweeper.settings, sweeper.in_url);
         telemetry::install(
@@ -75,6 +78,7 @@ pub fn start() {
             &Reason::ALL.map(Reason::name),
         );
         sweeper.install_telemetry();
+        arm_sweeper.install_telemetry();
         // Once the page is built: watch the canvases, then run.
         set_timeout(
             move || {

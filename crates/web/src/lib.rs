@@ -117,7 +117,7 @@ pub fn simulate_arm_flat(
 /// One sweep in a sweep worker (`web/sweep-worker.js`): built once from the page's spec
 /// ([`sweep::job::Spec`] as JSON), then asked for one run at a time.
 #[wasm_bindgen]
-pub struct SweepJob(sweep::job::Job);
+pub struct SweepJob(sweep::job::AnyJob);
 
 #[wasm_bindgen]
 impl SweepJob {
@@ -127,8 +127,7 @@ impl SweepJob {
     /// The spec's error, as text (a bad axis, draw or parameter).
     #[wasm_bindgen(constructor)]
     pub fn new(spec_json: &str) -> Result<SweepJob, JsValue> {
-        sweep::job::Spec::from_json(spec_json)
-            .and_then(sweep::job::Job::new)
+        sweep::job::AnyJob::from_json(spec_json)
             .map(SweepJob)
             .map_err(|e| JsValue::from_str(&e))
     }

@@ -15,6 +15,7 @@
 //! | `lesson` | object or null | [`lesson`] |
 //! | `handsOn` | object | [`hands_on`] (`ee_px` keeps its name) |
 //! | `arm` | object | [`arm_run`]: a URDF arm's runs |
+//! | `armSweep` | object | [`arm_sweep`], [`install_arm_sweep`]: a URDF arm's sweep |
 //! | `sweep` | object | [`sweep`] (the Sweep panel's own report); its `csv()` and `envelope()`: [`install_sweep`] |
 
 use std::cell::RefCell;
@@ -469,4 +470,40 @@ pub fn install_sweep<E: Serialize>(
     set(&s, "csv", &csv.into_js_value());
     let envelope = Closure::<dyn Fn() -> JsValue>::new(move || js(&envelope()));
     set(&s, "envelope", &envelope.into_js_value());
+}
+
+/// A URDF arm's sweep: `armSweep.state` (`idle`, `running`, `done`, `cancelled`, `failed`),
+/// cells `done` of `total`, `message`.
+pub fn arm_sweep(state: &str, done: u64, total: u64, message: &str) {
+    #[derive(Serialize)]
+    struct ArmSweep<'a> {
+        state: &'a str,
+        done: u64,
+        total: u64,
+        message: &'a str,
+    }
+    let Some(o) = contract() else { return };
+    let s = get(&o, "armSweep");
+    if !s.is_object() {
+        set(&o, "armSweep", &js_sys::Object::new());
+    }
+    assign(
+        &get(&o, "armSweep"),
+        &ArmSweep {
+            state,
+            done,
+            total,
+            message,
+        },
+    );
+}
+
+/// `armSweep.csv()`: the arm's sweep as `impedance-lab sweep --out` writes it, `null` until done.
+pub fn install_arm_sweep(csv: impl Fn() -> Option<String> + 'static) {
+    let Some(o) = contract() else { return };
+    if !get(&o, "armSweep").is_object() {
+        set(&o, "armSweep", &js_sys::Object::new());
+    }
+    let csv = Closure::<dyn Fn() -> JsValue>::new(move || js(&csv()));
+    set(&get(&o, "armSweep"), "csv", &csv.into_js_value());
 }

@@ -46,7 +46,7 @@ pub fn App() -> impl IntoView {
             <div class="layout">
                 <aside class="controls" aria-label="controls">
                     <robot::RobotPicker/>
-                    <div class="urdf-only">{move || lab.arm.on().then(|| view! { <robot::ArmControls/> })}</div>
+                    <div class="urdf-only">{move || lab.arm.on().then(|| view! { <robot::ArmControls/> <robot::ArmSweepPanel/> })}</div>
                     <div class="planar-only">
                     <lessons::LessonCard/>
                     <scenario::ScenarioPanel/>

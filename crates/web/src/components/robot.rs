@@ -14,6 +14,7 @@ use crate::export::download_text;
 use crate::robot::plots::ArmPlot;
 use crate::robot::runner::{file_of, use_arm_runner, ArmRunner};
 use crate::robot::setup::{scenario_text, ArmSetup, Robot, UrdfFile, CHOICES};
+use crate::robot::sweep::{axis, use_arm_sweeper, MAX_RUNS};
 use crate::robot::view3d::Preset;
 use crate::robot::{loop_of, url};
 use crate::state::{use_lab, Lab};
@@ -656,6 +657,174 @@ pub fn ArmControls() -> impl IntoView {
                 }>"Parameters (JSON)"</button>
             </div>
             <p class="hint" id="arm-cli">{move || lab.arm.setup.with(|s| s.as_ref().map(|s| format!("impedance-lab run {}", s.cli_args().join(" "))))}</p>
+        </section>
+    }
+}
+
+/// The numeric paths an arm's sweep offers: every slider's, per axis for the three-axis ones.
+fn sweep_paths() -> Vec<(String, String)> {
+    let mut out = Vec::new();
+    for sl in SLIDERS.iter().chain(&PUSH) {
+        if sl.axes {
+            for (a, n) in ["x", "y", "z"].iter().enumerate() {
+                out.push((format!("{}[{a}]", sl.path), format!("{} {n}", sl.label)));
+            }
+        } else {
+            out.push((sl.path.to_string(), sl.label.to_string()));
+        }
+    }
+    out
+}
+
+/// The Sweep panel of a URDF arm: a grid over one of its parameters on the pool of workers,
+/// the metric chosen per run in a table, the CSV `impedance-lab sweep` writes.
+#[component]
+pub fn ArmSweepPanel() -> impl IntoView {
+    let lab = use_lab();
+    let sweeper = use_arm_sweeper();
+    let paths = sweep_paths();
+    let path = RwSignal::new("impedance.stiffness[2]".to_string());
+    let start = RwSignal::new(100.0);
+    let stop = RwSignal::new(400.0);
+    let count = RwSignal::new(3u32);
+    let metric = RwSignal::new("max_error_after_50ms_mm".to_string());
+    // A new parameter: its range around the value in force.
+    let pick = move |ev: leptos::ev::Event| {
+        let p = event_target_value(&ev);
+        let v = lab
+            .arm
+            .setup
+            .with_untracked(|s| {
+                s.as_ref()
+                    .and_then(|s| s.value(&p))
+                    .and_then(|v| v.as_f64())
+            })
+            .unwrap_or(0.0);
+        let (a, b) = if v > 0.0 {
+            (v * 0.5, v * 2.0)
+        } else {
+            (0.0, 1.0)
+        };
+        start.set(a);
+        stop.set(b);
+        path.set(p);
+    };
+    let run = move |_| {
+        let Some(setup) = lab.arm.setup.get_untracked() else {
+            return;
+        };
+        let axis = axis(
+            &path.get_untracked(),
+            start.get_untracked(),
+            stop.get_untracked(),
+            count.get_untracked(),
+        );
+        match axis {
+            Ok(a) => sweeper.start(&setup, a),
+            Err(e) => lab.say(format!("Sweep: {e}")),
+        }
+    };
+    let number = |sig: RwSignal<f64>| {
+        move |ev: leptos::ev::Event| match crate::controls::parse_number(&event_target_value(&ev)) {
+            Ok(v) => sig.set(v),
+            Err(e) => lab.say(format!("Sweep: {e}")),
+        }
+    };
+    let set_count = move |ev: leptos::ev::Event| match event_target_value(&ev).trim().parse::<u32>()
+    {
+        Ok(n) => count.set(n),
+        Err(_) => lab.say("Sweep: the number of runs is a whole number".to_string()),
+    };
+    let columns = move || {
+        sweeper.view.with(|v| {
+            v.header
+                .trim_end()
+                .split(',')
+                .map(str::to_string)
+                .collect::<Vec<_>>()
+        })
+    };
+    let metrics = move || {
+        columns()
+            .into_iter()
+            .skip_while(|c| !c.starts_with("max_error_mm"))
+            .filter(|c| c != "error")
+            .collect::<Vec<_>>()
+    };
+    let progress = move || {
+        sweeper.view.with(|v| match v.state {
+            "idle" => String::new(),
+            "failed" => v.message.clone(),
+            s => format!("{s}: {} of {} runs", v.done, v.total),
+        })
+    };
+    // The rows' varied value, the chosen metric and the error.
+    let table = move || {
+        let cols = columns();
+        let m = metric.get();
+        let at = cols.iter().position(|c| *c == m);
+        sweeper.view.with(|v| {
+            v.rows
+                .iter()
+                .map(|r| {
+                    let cells: Vec<&str> = r.split(',').collect();
+                    let cell = |i: Option<usize>| {
+                        i.and_then(|i| cells.get(i))
+                            .copied()
+                            .unwrap_or("")
+                            .to_string()
+                    };
+                    let error = cells
+                        .get(cols.len().saturating_sub(1)..)
+                        .map(|e| e.join(","))
+                        .unwrap_or_default();
+                    (cell(Some(1)), cell(at), error)
+                })
+                .collect::<Vec<_>>()
+        })
+    };
+    view! {
+        <section class="group arm-sweep-group" id="arm-sweep">
+            <h2>"Sweep"</h2>
+            <div class="row">
+                <label for="arm-sweep-path">"Parameter"</label>
+                <select id="arm-sweep-path" prop:value=move || path.get() on:change=pick>
+                    {paths.into_iter().map(|(p, t)| view! { <option value=p.clone()>{format!("{t} ({p})")}</option> }).collect_view()}
+                </select>
+            </div>
+            <div class="row sweep-range">
+                <label class="sweep-num"><span>"from"</span>
+                    <input type="number" id="arm-sweep-start" step="any" prop:value=move || crate::controls::format_number(start.get()) on:change=number(start)/></label>
+                <label class="sweep-num"><span>"to"</span>
+                    <input type="number" id="arm-sweep-stop" step="any" prop:value=move || crate::controls::format_number(stop.get()) on:change=number(stop)/></label>
+                <label class="sweep-num"><span>"runs"</span>
+                    <input type="number" id="arm-sweep-count" step="1" min="1" max=MAX_RUNS prop:value=move || count.get().to_string()
+                        on:change=set_count/></label>
+            </div>
+            <div class="buttons">
+                <button id="arm-sweep-run" title="A grid of runs on the pool of workers, as impedance-lab sweep --grid" on:click=run>"Run the sweep"</button>
+                <button id="arm-sweep-cancel" disabled=move || sweeper.view.with(|v| v.state != "running") on:click=move |_| sweeper.cancel()>"Cancel"</button>
+                <button id="arm-sweep-csv" disabled=move || sweeper.view.with(|v| v.csv().is_none()) on:click=move |_| {
+                    if let Some(t) = sweeper.view.with_untracked(|v| v.csv()) {
+                        if let Err(e) = download_text("impedance-lab-sweep.csv", &t, "text/csv") {
+                            lab.say(e);
+                        }
+                    }
+                }>"Export CSV"</button>
+            </div>
+            <p class="hint" id="arm-sweep-progress" role="status">{progress}</p>
+            <div class="row" hidden=move || sweeper.view.with(|v| v.header.is_empty())>
+                <label for="arm-sweep-metric">"Metric"</label>
+                <select id="arm-sweep-metric" prop:value=move || metric.get() on:change=move |ev| metric.set(event_target_value(&ev))>
+                    {move || metrics().into_iter().map(|m| view! { <option value=m.clone()>{m.clone()}</option> }).collect_view()}
+                </select>
+            </div>
+            <table class="arm-sweep-table" id="arm-sweep-table" hidden=move || sweeper.view.with(|v| v.rows.is_empty())>
+                <thead><tr><th>{move || path.get()}</th><th>{move || metric.get()}</th><th>"error"</th></tr></thead>
+                <tbody>
+                    {move || table().into_iter().map(|(v, m, e)| view! { <tr><td>{v}</td><td>{m}</td><td>{e}</td></tr> }).collect_view()}
+                </tbody>
+            </table>
         </section>
     }
 }

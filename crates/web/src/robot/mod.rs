@@ -8,6 +8,7 @@
 //! | `plots.rs` | the run's charts for [`impedance_plot`] (pure) |
 //! | `view3d.rs` | the 3-D view: camera, scene at a sample, projection, far side first (pure) |
 //! | `handson.rs` | the hands-on loop of a URDF arm: the stepper in real time with the hand's spring (pure) |
+//! | `sweep.rs` | a grid over one of the arm's parameters on the pool of workers, its rows the CLI's `sweep` |
 //! | `runner.rs` | every run in the worker (`arm` requests), answers into [`crate::state::ArmLab`] |
 //! | `draw.rs` | the 3-D view and the plots on their canvases, in one frame ([`crate::frames`]) |
 
@@ -16,6 +17,7 @@ pub mod handson;
 pub mod plots;
 pub mod runner;
 pub mod setup;
+pub mod sweep;
 pub mod url;
 pub mod view3d;
 

@@ -6,6 +6,7 @@
 //! draws, `--runs`, `--seed`). A worker rebuilds the core's [`Sweep`] from it, so the page, each
 //! worker and `impedance-lab sweep` compute the same rows from the same code.
 
+use impedance_core::arm::{ArmParams, ArmSweep, UrdfSource};
 use impedance_core::sweep::{Axis, Draw, Plan, Sweep};
 use impedance_core::Params;
 use serde_json::{json, Value};
@@ -159,6 +160,110 @@ impl Job {
     }
 }
 
+/// A URDF arm's grid sweep as its workers receive it (docs/model.md §§17, 18): the arm's
+/// parameters (as `impedance-lab run --params` reads them), the text of a file's URDF, and the
+/// grid in the CLI's words. A worker rebuilds the core's [`ArmSweep`] from it, so its rows are
+/// `impedance-lab sweep --scenario panda-...`'s.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ArmSpec {
+    /// The base setup.
+    pub base: ArmParams,
+    /// A file's arm: its name and text (`None`: a shipped arm).
+    pub urdf: Option<(String, String)>,
+    /// The grid's axes.
+    pub axes: Vec<Axis>,
+}
+
+impl ArmSpec {
+    /// The spec as JSON text: `{"arm": {...}, "grid": ["path=start:stop:count", ...]}`, with
+    /// `"urdf": {"name", "text"}` for a file's arm.
+    pub fn to_json(&self) -> String {
+        let params = serde_json::to_value(&self.base).unwrap_or(Value::Null);
+        let grid: Vec<String> = self.axes.iter().map(Axis::to_string).collect();
+        let mut v = json!({ "arm": params, "grid": grid });
+        if let Some((name, text)) = &self.urdf {
+            v["urdf"] = json!({ "name": name, "text": text });
+        }
+        v.to_string()
+    }
+
+    /// Reads [`ArmSpec::to_json`]'s text; the axes are read as the CLI's `--grid`.
+    pub fn from_json(text: &str) -> Result<ArmSpec, String> {
+        let v: Value = serde_json::from_str(text).map_err(|e| format!("sweep spec: {e}"))?;
+        let arm = v.get("arm").ok_or("sweep spec: no `arm`")?;
+        let base: ArmParams =
+            serde_json::from_value(arm.clone()).map_err(|e| format!("sweep spec: {e}"))?;
+        let axes = texts(&v, "grid")?
+            .iter()
+            .map(|g| Axis::parse_unchecked(g))
+            .collect::<Result<Vec<_>, _>>()
+            .map_err(|e| e.to_string())?;
+        let urdf = match v.get("urdf") {
+            None | Some(Value::Null) => None,
+            Some(u) => {
+                let field = |k: &str| {
+                    u.get(k)
+                        .and_then(Value::as_str)
+                        .map(str::to_string)
+                        .ok_or_else(|| format!("sweep spec: `urdf.{k}`"))
+                };
+                Some((field("name")?, field("text")?))
+            }
+        };
+        Ok(ArmSpec { base, urdf, axes })
+    }
+
+    /// The core's sweep of the spec; the error is the CLI's `the sweep` error.
+    pub fn sweep(&self) -> Result<ArmSweep, String> {
+        let src = self
+            .urdf
+            .as_ref()
+            .map(|(name, text)| UrdfSource { name, text });
+        ArmSweep::new(&self.base, src, None, Plan::Grid(self.axes.clone()))
+            .map_err(|e| e.to_string())
+    }
+}
+
+/// The work of a sweep worker: the planar arm's [`Job`] or a URDF arm's [`ArmSweep`].
+#[derive(Clone, Debug)]
+pub enum AnyJob {
+    /// The planar arm's sweep.
+    Planar(Job),
+    /// A URDF arm's grid.
+    Arm(ArmSweep),
+}
+
+impl AnyJob {
+    /// The job of a spec's JSON: an [`ArmSpec`]'s when it has `"arm"`, else a [`Spec`]'s.
+    pub fn from_json(text: &str) -> Result<AnyJob, String> {
+        let arm = serde_json::from_str::<Value>(text)
+            .ok()
+            .is_some_and(|v| v.get("arm").is_some());
+        if arm {
+            ArmSpec::from_json(text)?.sweep().map(AnyJob::Arm)
+        } else {
+            Spec::from_json(text).and_then(Job::new).map(AnyJob::Planar)
+        }
+    }
+
+    /// Computes run `index` (`None` past the sweep's end). A URDF arm's row carries its error in
+    /// its own `error` column (no failure kind, no trace).
+    pub fn run(&self, index: u64) -> Option<Output> {
+        match self {
+            AnyJob::Planar(j) => j.run(index),
+            AnyJob::Arm(s) => (index < s.len()).then(|| {
+                let mut line = s.row(index);
+                line.truncate(line.trim_end_matches('\n').len());
+                Output {
+                    line,
+                    failure: None,
+                    trace: Vec::new(),
+                }
+            }),
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -189,6 +294,44 @@ mod tests {
         assert!(Spec::from_json(bad).is_err());
         let huge = r#"{"params": {}, "grid": ["controller.gamma=1:2:2"], "columns": 99999999}"#;
         assert_eq!(Spec::from_json(huge).unwrap().columns, MAX_COLUMNS);
+    }
+
+    #[test]
+    fn an_arm_s_cell_is_the_core_s_row() {
+        let mut base = ArmParams::preset("panda-free").unwrap();
+        base.sim.duration = 0.05;
+        let spec = ArmSpec {
+            base: base.clone(),
+            urdf: None,
+            axes: vec![Axis::parse_unchecked("impedance.stiffness[2]=100:300:3").unwrap()],
+        };
+        let back = ArmSpec::from_json(&spec.to_json()).unwrap();
+        assert_eq!(back, spec);
+        let job = AnyJob::from_json(&spec.to_json()).unwrap();
+        let sweep = spec.sweep().unwrap();
+        assert_eq!(sweep.len(), 3);
+        for i in 0..3 {
+            assert_eq!(format!("{}\n", job.run(i).unwrap().line), sweep.row(i));
+        }
+        assert!(job.run(3).is_none());
+        // The planar spec still makes the planar job.
+        let planar = Params::preset(Scenario::Paper1);
+        let p = Spec {
+            base: planar.clone(),
+            plan: Settings::default().plan(&planar).unwrap(),
+            columns: 0,
+        };
+        assert!(matches!(
+            AnyJob::from_json(&p.to_json()),
+            Ok(AnyJob::Planar(_))
+        ));
+        let bad = r#"{"arm": {}, "grid": ["impedance.stiffness[2]=1:2:2"]}"#;
+        assert!(AnyJob::from_json(bad).is_err());
+        let nowhere = ArmSpec {
+            axes: vec![Axis::parse_unchecked("impedance.nowhere=1:2:2").unwrap()],
+            ..spec
+        };
+        assert!(nowhere.sweep().is_err());
     }
 
     #[test]
