@@ -135,3 +135,50 @@ test('slider-to-redraw latency (figures reported; correctness asserted)', { time
     await context.close();
   }
 });
+
+test("the Panda's slider-to-screen latency (figures reported; the answered run asserted)", { timeout: 5 * T_RUN }, async () => {
+  const PARAM = 'controller.gamma';
+  const sel = `input[data-arm-param="${PARAM}"]`;
+  const { page, context } = await openPage(browser, '?robot.model=panda&scenario=panda-free');
+  try {
+    const settled = () => page.waitForFunction(() => {
+      const l = window.__impedanceLab;
+      return l && l.arm && l.arm.runs > 0 && l.arm.current && l.idle();
+    }, null, { timeout: T_RUN });
+    await settled();
+    await page.locator(sel).scrollIntoViewIfNeeded();
+    const ms = [];
+    const worker = [];
+    for (let i = 0; i < 10; i++) {
+      const v = 20 + 5 * i;
+      // From the input event to the animation frame after the run of the moved value is in:
+      // the arm's canvases are drawn in the frame its answer asks for, before this one.
+      const m = await page.evaluate(([s, x]) => new Promise((resolve) => {
+        const n = window.__impedanceLab.arm.runs;
+        const el = document.querySelector(s);
+        const t0 = performance.now();
+        el.value = String(x);
+        el.dispatchEvent(new Event('input', { bubbles: true }));
+        const tick = () => {
+          const a = window.__impedanceLab.arm;
+          if (a.runs > n && a.current) requestAnimationFrame(() => resolve({ ms: performance.now() - t0, worker: a.ms }));
+          else requestAnimationFrame(tick);
+        };
+        requestAnimationFrame(tick);
+      }), [sel, v]);
+      await settled();
+      const shown = await page.evaluate((p) => window.__impedanceLab.shownParam(p), PARAM);
+      assert.equal(Number(shown), v, `the run on screen is gamma = ${v}: ${shown}`);
+      ms.push(m.ms);
+      worker.push(m.worker);
+    }
+    assert.equal(ms.length, 10);
+    assert.ok(ms.every((x) => Number.isFinite(x) && x > 0), `every latency is a positive time: ${ms}`);
+    const report = { slider: PARAM, robot: 'panda', toScreen: figures(ms), requestToAnswer: figures(worker), load: loadavg() };
+    writeFileSync(path.join(OUT_DIR, 'latency-panda.json'), JSON.stringify(report, null, 2) + '\n');
+    const f = (x) => (x == null ? 'n/a' : `${x.toFixed(1)} ms`);
+    console.log(`# Panda latency (report only): slider to screen p50 ${f(report.toScreen.p50)}, p95 ${f(report.toScreen.p95)}, max ${f(report.toScreen.max)}; request to answer p50 ${f(report.requestToAnswer.p50)}, p95 ${f(report.requestToAnswer.p95)}; load ${report.load.map((x) => x.toFixed(2)).join(' ')}`);
+  } finally {
+    await context.close();
+  }
+});
