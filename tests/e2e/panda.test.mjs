@@ -624,7 +624,9 @@ test('the Sweep panel of the Panda: a 3-run grid on the workers equals impedance
     const at = head.indexOf('max_error_after_50ms_mm');
     const want = expected.toString('utf8').trim().split('\n').slice(1).map((l) => l.split(',')[at]);
     const shown = await page.$$eval('#arm-sweep-table tbody tr td:nth-child(2)', (t) => t.map((x) => x.textContent));
-    assert.deepEqual(shown, want);
+    assert.equal(shown.length, 3);
+    // The table shows 6 significant digits of each (the CSV above keeps them all).
+    shown.forEach((x, k) => assert.ok(Math.abs(Number(x) - Number(want[k])) <= 5e-6 * Math.abs(Number(want[k])), `run ${k}: ${x} against ${want[k]}`));
     assert.equal(new Set(want).size, 3, `the payload changes the metric: ${want}`);
     const got = await download(page, '#arm-sweep-csv');
     assert.ok(got.bytes.equals(expected), 'the exported CSV is the CLI\'s');

@@ -676,6 +676,18 @@ fn sweep_paths() -> Vec<(String, String)> {
     out
 }
 
+/// A CSV cell as the table shows it: a number to 6 significant digits, anything else as it is
+/// (the CSV keeps every digit).
+fn short(cell: &str) -> String {
+    match cell.parse::<f64>() {
+        Ok(v) if v.is_finite() && v != 0.0 => {
+            let digits = (5 - libm::floor(libm::log10(v.abs())) as i32).clamp(0, 12) as usize;
+            format!("{v:.digits$}")
+        }
+        _ => cell.to_string(),
+    }
+}
+
 /// The Sweep panel of a URDF arm: a grid over one of its parameters on the pool of workers,
 /// the metric chosen per run in a table, the CSV `impedance-lab sweep` writes.
 #[component]
@@ -778,7 +790,7 @@ pub fn ArmSweepPanel() -> impl IntoView {
                         .get(cols.len().saturating_sub(1)..)
                         .map(|e| e.join(","))
                         .unwrap_or_default();
-                    (cell(Some(1)), cell(at), error)
+                    (short(&cell(Some(1))), short(&cell(at)), error)
                 })
                 .collect::<Vec<_>>()
         })
@@ -816,10 +828,11 @@ pub fn ArmSweepPanel() -> impl IntoView {
             <div class="row" hidden=move || sweeper.view.with(|v| v.header.is_empty())>
                 <label for="arm-sweep-metric">"Metric"</label>
                 <select id="arm-sweep-metric" prop:value=move || metric.get() on:change=move |ev| metric.set(event_target_value(&ev))>
-                    {move || metrics().into_iter().map(|m| view! { <option value=m.clone()>{m.clone()}</option> }).collect_view()}
+                    {move || metrics().into_iter().map(|m| view! { <option value=m.clone() selected=m == metric.get_untracked()>{m.clone()}</option> }).collect_view()}
                 </select>
             </div>
-            <table class="arm-sweep-table" id="arm-sweep-table" hidden=move || sweeper.view.with(|v| v.rows.is_empty())>
+            <table class="arm-sweep-table" id="arm-sweep-table" style="display: block; max-width: 100%; overflow-x: auto"
+                hidden=move || sweeper.view.with(|v| v.rows.is_empty())>
                 <thead><tr><th>{move || path.get()}</th><th>{move || metric.get()}</th><th>"error"</th></tr></thead>
                 <tbody>
                     {move || table().into_iter().map(|(v, m, e)| view! { <tr><td>{v}</td><td>{m}</td><td>{e}</td></tr> }).collect_view()}
@@ -1053,6 +1066,15 @@ pub fn url_text(lab: Lab) -> Option<String> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_sweep_table_shows_six_digits() {
+        assert_eq!(short("0.6002080034899648"), "0.600208");
+        assert_eq!(short("1234.5678"), "1234.57");
+        assert_eq!(short("0"), "0");
+        assert_eq!(short(""), "");
+        assert_eq!(short("failed"), "failed");
+    }
 
     #[test]
     fn the_sliders_follow_the_law_the_task_and_the_redundancy() {
