@@ -88,7 +88,7 @@ pub fn use_arm_sweeper() -> ArmSweeper {
 impl ArmSweeper {
     /// A sweeper with nothing run.
     pub fn new() -> ArmSweeper {
-        let s = ArmSweeper {
+        ArmSweeper {
             inner: StoredValue::new_local(Inner {
                 pool: None,
                 dispatch: None,
@@ -100,8 +100,7 @@ impl ArmSweeper {
                 state: "idle",
                 ..Default::default()
             }),
-        };
-        s
+        }
     }
 
     /// Publishes `__impedanceLab.armSweep` (after [`telemetry::install`]).

@@ -228,9 +228,9 @@ impl ArmSpec {
 #[derive(Clone, Debug)]
 pub enum AnyJob {
     /// The planar arm's sweep.
-    Planar(Job),
+    Planar(Box<Job>),
     /// A URDF arm's grid.
-    Arm(ArmSweep),
+    Arm(Box<ArmSweep>),
 }
 
 impl AnyJob {
@@ -240,9 +240,13 @@ impl AnyJob {
             .ok()
             .is_some_and(|v| v.get("arm").is_some());
         if arm {
-            ArmSpec::from_json(text)?.sweep().map(AnyJob::Arm)
+            ArmSpec::from_json(text)?
+                .sweep()
+                .map(|s| AnyJob::Arm(Box::new(s)))
         } else {
-            Spec::from_json(text).and_then(Job::new).map(AnyJob::Planar)
+            Spec::from_json(text)
+                .and_then(Job::new)
+                .map(|j| AnyJob::Planar(Box::new(j)))
         }
     }
 
