@@ -459,3 +459,181 @@ for (const [w, h] of [[1600, 1000], [1280, 720], [1024, 768], [390, 844]]) {
     }
   });
 }
+
+/** The run on screen's parameters as { 'dotted.path[i]': value }, every leaf (a URDF arm's). */
+async function armParams(page) {
+  const sections = ['robot', 'plant', 'estimate', 'impedance', 'controller', 'wall', 'push', 'trajectory', 'sim', 'sensor'];
+  const tree = await page.evaluate((s) => Object.fromEntries(s.map((k) => [k, JSON.parse(window.__impedanceLab.shownParam(k))])), sections);
+  const out = {};
+  const walk = (v, p) => {
+    if (Array.isArray(v)) v.forEach((x, i) => walk(x, `${p}[${i}]`));
+    else if (v !== null && typeof v === 'object') for (const [k, x] of Object.entries(v)) walk(x, p ? `${p}.${k}` : k);
+    else out[p] = v;
+  };
+  walk(tree, '');
+  return out;
+}
+
+/** Moves the arm's slider `param` to `value` and returns the parameters of the run on screen that changed. */
+async function moveArm(page, param, value) {
+  const before = await armParams(page);
+  const n = await armRuns(page);
+  await page.locator(`input[data-arm-param="${param}"]`).fill(String(value));
+  await armSettled(page, n);
+  const after = await armParams(page);
+  return Object.keys(after).filter((k) => JSON.stringify(after[k]) !== JSON.stringify(before[k]));
+}
+
+/** The exported run's rows as objects of numbers. */
+async function armCsv(page) {
+  const lines = (await download(page, '#arm-export-csv')).bytes.toString('utf8').trim().split('\n');
+  const head = lines[0].split(',');
+  return lines.slice(1).map((l) => Object.fromEntries(l.split(',').map((v, i) => [head[i], Number(v)])));
+}
+
+/** |e_o| in mrad at the sample nearest `t`. */
+const eoAt = (rows, t) => {
+  const r = rows.reduce((a, b) => (Math.abs(b.t - t) < Math.abs(a.t - t) ? b : a));
+  return Math.hypot(r.eo1, r.eo2, r.eo3) * 1e3;
+};
+
+test('the classical law on the Panda: picked on the page, in the URL, its terms plotted, its CSV the CLI\'s', { timeout: 4 * T_RUN }, async () => {
+  const expected = await cliRun('panda-free', [['controller.kind', 'classical']], ['csv', 'csvTerms']);
+  const { page, context, log } = await openPage(browser, '?robot.model=panda&scenario=panda-free');
+  try {
+    await armSettled(page);
+    const kinds = await page.$$eval('#arm-controller-kind option', (o) => o.map((x) => x.value));
+    assert.deepEqual(kinds, ['robust', 'adaptive', 'classical'], 'the planar page\'s three laws');
+    assert.equal(await page.inputValue('#arm-controller-kind'), 'robust');
+    assert.ok(await page.locator('input[data-arm-param="controller.gamma"]').isVisible(), '(47)\'s gains under (47)');
+    const termsBefore = await page.evaluate(() => document.querySelector('canvas[data-arm-plot="terms"]').toDataURL());
+    const n = await armRuns(page);
+    await page.selectOption('#arm-controller-kind', 'classical');
+    await armSettled(page, n);
+    assert.equal(await page.evaluate(() => window.__impedanceLab.shownParam('controller.kind')), 'classical');
+    await page.waitForFunction(() => location.search.includes('controller.kind=classical'), null, { timeout: T_RUN });
+    assert.match(page.url(), /robot\.model=panda&scenario=panda-free&controller\.kind=classical/);
+    // The law's own controls: no gains of (47), the null-space damping of §19.
+    assert.ok(await page.locator('input[data-arm-param="controller.gamma"]').isHidden(), 'γ does not act under §19');
+    assert.ok(await page.locator('input[data-arm-param="controller.null_damping"]').isVisible(), 'd_null is offered');
+    assert.match(await page.locator('#arm-controls').textContent(), /N m\/rad/, 'k_null in N m/rad under §19');
+    // The terms plot shows the law's three terms; the metrics still show.
+    assert.ok(await drawn(page, 'canvas[data-arm-plot="terms"]'), 'the terms plot is drawn');
+    const termsAfter = await page.evaluate(() => document.querySelector('canvas[data-arm-plot="terms"]').toDataURL());
+    assert.notEqual(termsAfter, termsBefore, 'the terms plot changed with the law');
+    const metrics = await page.$$eval('#arm-metrics tbody tr', (r) => r.map((x) => x.textContent));
+    assert.ok(metrics.length >= 8 && metrics.some((m) => m.startsWith('max |e| x, y, z (mm)')), `metrics: ${metrics}`);
+    // The CSVs, byte for byte the CLI's (the terms: tm, tk, tn per joint).
+    const got = await download(page, '#arm-export-csv');
+    assert.ok(got.bytes.equals(expected.csv), `CSV differs from the CLI's at ${firstDifference(got.bytes, expected.csv)}`);
+    const terms = await download(page, '#arm-export-csv-terms');
+    assert.ok(terms.bytes.equals(expected.csvTerms), `terms CSV differs at ${firstDifference(terms.bytes, expected.csvTerms)}`);
+    const head = terms.bytes.toString('utf8').split('\n')[0].split(',');
+    assert.ok(head.includes('tk7') && head.includes('tn1') && !head.includes('tg1'), `the terms of §19: ${head.slice(-22)}`);
+    // The URL brings the law back.
+    await page.goto(page.url());
+    await armSettled(page);
+    assert.equal(await page.inputValue('#arm-controller-kind'), 'classical');
+    await page.locator('#arm-controller-kind').scrollIntoViewIfNeeded();
+    await shot(page, 'panda-classical');
+    assert.deepEqual(log.pageErrors, []);
+  } finally {
+    await context.close();
+  }
+});
+
+test('the rotational sliders and the torque push: each changes exactly its own parameter, and the orientation plot', { timeout: 8 * T_RUN }, async () => {
+  // Held still, no payload: the tool's orientation answers the torque alone.
+  const q = query([['robot.model', 'panda'], ['scenario', 'panda-free'], ['trajectory.amplitude', '[0,0,0]'], ['plant.payload_mass', '0']]);
+  const { page, context, log } = await openPage(browser, q);
+  const orientation = () => page.evaluate(() => document.querySelector('canvas[data-arm-plot="orientation"]').toDataURL());
+  try {
+    await armSettled(page);
+    // The push beside its force: 0.5 N m about z from 0.5 s to the end.
+    await page.click('#arm-push summary');
+    assert.deepEqual(await moveArm(page, 'push.torque[2]', 0.5), ['push.torque[2]']);
+    assert.deepEqual(await moveArm(page, 'push.start', 0.5), ['push.start']);
+    let plot = await orientation();
+    assert.deepEqual(await moveArm(page, 'push.duration', 4.5), ['push.duration']);
+    assert.notEqual(await orientation(), plot, 'the torque push shows on the orientation plot');
+    // One slider for the three axes; the per-axis sliders one click away.
+    plot = await orientation();
+    const soft = await armCsv(page);
+    assert.deepEqual(await moveArm(page, 'impedance.rot_stiffness', 40), ['impedance.rot_stiffness[0]', 'impedance.rot_stiffness[1]', 'impedance.rot_stiffness[2]']);
+    assert.notEqual(await orientation(), plot, 'K_o changes the orientation plot');
+    const stiff = await armCsv(page);
+    const peak = (rows) => Math.max(...rows.map((r) => Math.hypot(r.eo1, r.eo2, r.eo3)));
+    assert.notEqual(peak(stiff), peak(soft), 'K_o changes e_o');
+    plot = await orientation();
+    assert.deepEqual(await moveArm(page, 'impedance.rot_mass', 0.5), ['impedance.rot_mass[0]', 'impedance.rot_mass[1]', 'impedance.rot_mass[2]']);
+    assert.notEqual(await orientation(), plot, 'M_o changes the orientation plot');
+    assert.deepEqual(await moveArm(page, 'controller.null_stiffness', 20), ['controller.null_stiffness']);
+    // Under §19 the rotational spring acts on e_o = sin θ k against R_d: at rest K_o |e_o| = T.
+    let n = await armRuns(page);
+    await page.selectOption('#arm-controller-kind', 'classical');
+    await armSettled(page, n);
+    const at40 = eoAt(await armCsv(page), 4.9);
+    assert.ok(Math.abs(at40 - 1e3 * (0.5 / 40)) < 0.05 * 12.5, `|e_o| at K_o = 40: ${at40} mrad`);
+    assert.deepEqual(await moveArm(page, 'impedance.rot_stiffness', 10), ['impedance.rot_stiffness[0]', 'impedance.rot_stiffness[1]', 'impedance.rot_stiffness[2]']);
+    const at10 = eoAt(await armCsv(page), 4.9);
+    assert.ok(Math.abs(at10 - 1e3 * (0.5 / 10)) < 0.05 * 50, `|e_o| at K_o = 10: ${at10} mrad`);
+    // The per-axis sliders, one click away. (A high B_o on the wrist's small inertia needs a
+    // shorter step under §19 than the scenario's 1 ms: B_o,z = 20 chatters there, 3 does not.)
+    const perAxis = 'input[data-arm-param="impedance.rot_damping[2]"]';
+    assert.ok(await page.locator(perAxis).isHidden(), 'the per-axis slider is folded away');
+    await page.click(`details:has(${perAxis}) summary`);
+    plot = await orientation();
+    assert.deepEqual(await moveArm(page, 'impedance.rot_damping[2]', 3), ['impedance.rot_damping[2]']);
+    assert.notEqual(await orientation(), plot, 'B_o z changes the orientation plot');
+    assert.deepEqual(await moveArm(page, 'controller.null_damping', 12), ['controller.null_damping']);
+    await page.locator('#arm-push').scrollIntoViewIfNeeded();
+    await shot(page, 'panda-rotational');
+    assert.deepEqual(log.pageErrors, []);
+  } finally {
+    await context.close();
+  }
+});
+
+test('the Sweep panel of the Panda: a 3-run grid on the workers equals impedance-lab sweep --grid', { timeout: 4 * T_RUN }, async () => {
+  const grid = 'plant.payload_mass=0:2:3';
+  const dir = mkdtempSync(path.join(os.tmpdir(), 'impedance-arm-sweep-'));
+  const { page, context, log } = await openPage(browser, '?robot.model=panda&scenario=panda-free');
+  try {
+    const out = path.join(dir, 'sweep.csv');
+    execFileSync(process.env.IMPEDANCE_CLI, ['sweep', '--scenario', 'panda-free', '--grid', grid, '--out', out], { stdio: ['ignore', 'ignore', 'inherit'] });
+    const expected = readFileSync(out);
+    await armSettled(page);
+    await page.locator('#arm-sweep').scrollIntoViewIfNeeded();
+    await page.selectOption('#arm-sweep-path', 'plant.payload_mass');
+    const type = (sel, v) => page.evaluate(([s, x]) => {
+      const el = document.querySelector(s);
+      el.value = x;
+      el.dispatchEvent(new Event('change', { bubbles: true }));
+    }, [sel, v]);
+    await type('#arm-sweep-start', '0');
+    await type('#arm-sweep-stop', '2');
+    await type('#arm-sweep-count', '3');
+    await page.click('#arm-sweep-run');
+    await page.waitForFunction(() => ['done', 'failed'].includes(window.__impedanceLab.armSweep.state), null, { timeout: 3 * T_RUN });
+    const s = await page.evaluate(() => ({ ...window.__impedanceLab.armSweep, csv: window.__impedanceLab.armSweep.csv() }));
+    assert.equal(s.state, 'done', s.message);
+    assert.deepEqual([s.done, s.total], [3, 3]);
+    assert.equal(s.csv, expected.toString('utf8'), `the page's sweep CSV differs from the CLI's at ${firstDifference(Buffer.from(s.csv), expected)}`);
+    // The metric column on the page is the CLI's, run by run (and it varies with the payload).
+    const head = expected.toString('utf8').split('\n')[0].split(',');
+    const at = head.indexOf('max_error_after_50ms_mm');
+    const want = expected.toString('utf8').trim().split('\n').slice(1).map((l) => l.split(',')[at]);
+    const shown = await page.$$eval('#arm-sweep-table tbody tr td:nth-child(2)', (t) => t.map((x) => x.textContent));
+    assert.equal(shown.length, 3);
+    // The table shows 6 significant digits of each (the CSV above keeps them all).
+    shown.forEach((x, k) => assert.ok(Math.abs(Number(x) - Number(want[k])) <= 5e-6 * Math.abs(Number(want[k])), `run ${k}: ${x} against ${want[k]}`));
+    assert.equal(new Set(want).size, 3, `the payload changes the metric: ${want}`);
+    const got = await download(page, '#arm-sweep-csv');
+    assert.ok(got.bytes.equals(expected), 'the exported CSV is the CLI\'s');
+    await shot(page, 'panda-sweep');
+    assert.deepEqual(log.pageErrors, []);
+  } finally {
+    rmSync(dir, { recursive: true, force: true });
+    await context.close();
+  }
+});

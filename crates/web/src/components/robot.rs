@@ -14,12 +14,32 @@ use crate::export::download_text;
 use crate::robot::plots::ArmPlot;
 use crate::robot::runner::{file_of, use_arm_runner, ArmRunner};
 use crate::robot::setup::{scenario_text, ArmSetup, Robot, UrdfFile, CHOICES};
+use crate::robot::sweep::{axis, use_arm_sweeper, MAX_RUNS};
 use crate::robot::view3d::Preset;
 use crate::robot::{loop_of, url};
 use crate::state::{use_lab, Lab};
+use impedance_core::arm::Task;
+use impedance_core::params::ControllerKind;
+
+/// When a slider of a URDF arm is offered.
+#[derive(Clone, Copy, PartialEq, Eq)]
+enum When {
+    /// Always.
+    Always,
+    /// With the table (or wall) on.
+    Wall,
+    /// Under the laws with the filter and (47)'s gains: robust and adaptive.
+    Filtered,
+    /// With a pose task (the rotational impedance acts on the orientation rows).
+    Pose,
+    /// On a redundant arm (fewer task rows than joints): the null space.
+    Redundant,
+    /// On a redundant arm under the classical law (its null-space damping).
+    RedundantClassical,
+}
 
 /// A slider of a URDF arm: dotted path, label, unit, range, step; `axes`: one slider sets the
-/// three translational axes, each one click away.
+/// three axes, each one click away.
 struct ArmSlider {
     path: &'static str,
     label: &'static str,
@@ -28,8 +48,10 @@ struct ArmSlider {
     max: f64,
     step: f64,
     axes: bool,
+    when: When,
 }
 
+#[allow(clippy::too_many_arguments)]
 const fn s(
     path: &'static str,
     label: &'static str,
@@ -38,6 +60,7 @@ const fn s(
     max: f64,
     step: f64,
     axes: bool,
+    when: When,
 ) -> ArmSlider {
     ArmSlider {
         path,
@@ -47,11 +70,16 @@ const fn s(
         max,
         step,
         axes,
+        when,
     }
 }
 
-/// The URDF arm's sliders.
-const SLIDERS: [ArmSlider; 12] = [
+/// The first sliders, each with its per-axis sliders one click away: the translational and the
+/// rotational impedance (docs/model.md §18.6).
+const AXES: usize = 6;
+
+/// The URDF arm's sliders: the [`AXES`] impedance sliders first, then the rest.
+const SLIDERS: [ArmSlider; 16] = [
     s(
         "impedance.stiffness",
         "Kd, stiffness",
@@ -60,6 +88,7 @@ const SLIDERS: [ArmSlider; 12] = [
         2000.0,
         10.0,
         true,
+        When::Always,
     ),
     s(
         "impedance.damping",
@@ -69,8 +98,48 @@ const SLIDERS: [ArmSlider; 12] = [
         400.0,
         1.0,
         true,
+        When::Always,
     ),
-    s("impedance.mass", "Md, mass", "kg", 0.1, 20.0, 0.1, true),
+    s(
+        "impedance.mass",
+        "Md, mass",
+        "kg",
+        0.1,
+        20.0,
+        0.1,
+        true,
+        When::Filtered,
+    ),
+    s(
+        "impedance.rot_stiffness",
+        "Kd rotational, stiffness",
+        "N m/rad",
+        0.0,
+        300.0,
+        1.0,
+        true,
+        When::Pose,
+    ),
+    s(
+        "impedance.rot_damping",
+        "Bd rotational, damping",
+        "N m s/rad",
+        0.0,
+        60.0,
+        0.5,
+        true,
+        When::Pose,
+    ),
+    s(
+        "impedance.rot_mass",
+        "Md rotational, inertia",
+        "kg m²",
+        0.01,
+        2.0,
+        0.01,
+        true,
+        When::Pose,
+    ),
     s(
         "controller.null_stiffness",
         "k_null, null-space stiffness",
@@ -79,12 +148,68 @@ const SLIDERS: [ArmSlider; 12] = [
         50.0,
         0.5,
         false,
+        When::Redundant,
     ),
-    s("controller.gamma", "γ", "1/s", 1.0, 200.0, 1.0, false),
-    s("controller.alpha", "α", "1/s", 1.0, 300.0, 1.0, false),
-    s("controller.rho", "ρ", "", 0.0, 1.0, 0.01, false),
-    s("controller.lambda", "λ", "", 1.0, 100.0, 1.0, false),
-    s("controller.eta", "η", "N m", 0.0, 20.0, 0.1, false),
+    s(
+        "controller.null_damping",
+        "d_null, null-space damping",
+        "N m s/rad",
+        0.0,
+        50.0,
+        0.5,
+        false,
+        When::RedundantClassical,
+    ),
+    s(
+        "controller.gamma",
+        "γ",
+        "1/s",
+        1.0,
+        200.0,
+        1.0,
+        false,
+        When::Filtered,
+    ),
+    s(
+        "controller.alpha",
+        "α",
+        "1/s",
+        1.0,
+        300.0,
+        1.0,
+        false,
+        When::Filtered,
+    ),
+    s(
+        "controller.rho",
+        "ρ",
+        "",
+        0.0,
+        1.0,
+        0.01,
+        false,
+        When::Filtered,
+    ),
+    s(
+        "controller.lambda",
+        "λ",
+        "",
+        1.0,
+        100.0,
+        1.0,
+        false,
+        When::Filtered,
+    ),
+    s(
+        "controller.eta",
+        "η",
+        "N m",
+        0.0,
+        20.0,
+        0.1,
+        false,
+        When::Filtered,
+    ),
     s(
         "plant.payload_mass",
         "payload mass (unknown to the controller)",
@@ -93,6 +218,7 @@ const SLIDERS: [ArmSlider; 12] = [
         5.0,
         0.05,
         false,
+        When::Always,
     ),
     s(
         "wall.stiffness",
@@ -102,9 +228,150 @@ const SLIDERS: [ArmSlider; 12] = [
         20000.0,
         100.0,
         false,
+        When::Wall,
     ),
-    s("wall.point[2]", "table height", "m", 0.2, 0.7, 0.005, false),
+    s(
+        "wall.point[2]",
+        "table height",
+        "m",
+        0.2,
+        0.7,
+        0.005,
+        false,
+        When::Wall,
+    ),
 ];
+
+/// The push on the tool (docs/model.md §§14, 18.5): its force and torque per world axis, then
+/// its start and duration.
+const PUSH: [ArmSlider; 8] = [
+    s(
+        "push.force[0]",
+        "force x",
+        "N",
+        -50.0,
+        50.0,
+        0.5,
+        false,
+        When::Always,
+    ),
+    s(
+        "push.force[1]",
+        "force y",
+        "N",
+        -50.0,
+        50.0,
+        0.5,
+        false,
+        When::Always,
+    ),
+    s(
+        "push.force[2]",
+        "force z",
+        "N",
+        -50.0,
+        50.0,
+        0.5,
+        false,
+        When::Always,
+    ),
+    s(
+        "push.torque[0]",
+        "torque x",
+        "N m",
+        -5.0,
+        5.0,
+        0.05,
+        false,
+        When::Always,
+    ),
+    s(
+        "push.torque[1]",
+        "torque y",
+        "N m",
+        -5.0,
+        5.0,
+        0.05,
+        false,
+        When::Always,
+    ),
+    s(
+        "push.torque[2]",
+        "torque z",
+        "N m",
+        -5.0,
+        5.0,
+        0.05,
+        false,
+        When::Always,
+    ),
+    s(
+        "push.start",
+        "from",
+        "s",
+        0.0,
+        5.0,
+        0.05,
+        false,
+        When::Always,
+    ),
+    s(
+        "push.duration",
+        "for",
+        "s",
+        0.0,
+        5.0,
+        0.05,
+        false,
+        When::Always,
+    ),
+];
+
+/// The kinds of law a URDF arm runs: `(controller.kind, text)`, as the planar page offers them.
+const KINDS: [(&str, &str); 3] = [
+    ("robust", "robust (47)"),
+    ("adaptive", "adaptive robust (57)"),
+    ("classical", "classical (§19), no filter"),
+];
+
+/// Whether the setup runs the classical law (docs/model.md §19).
+fn classical(s: &ArmSetup) -> bool {
+    s.params.controller.kind == ControllerKind::Classical
+}
+
+/// Whether a slider is offered for the setup in force; `n`: the joints of the run on screen
+/// (`None` before the first: everything the setup allows is offered).
+fn offered(when: When, s: &ArmSetup, n: Option<usize>) -> bool {
+    let task = |n: usize| {
+        s.params
+            .robot
+            .task
+            .unwrap_or(if n >= 6 { Task::Pose } else { Task::Position })
+    };
+    let redundant = n.is_none_or(|n| task(n).dim() < n);
+    match when {
+        When::Always => true,
+        When::Wall => s.params.wall.enabled,
+        When::Filtered => !classical(s),
+        When::Pose => n.is_none_or(|n| task(n) == Task::Pose),
+        When::Redundant => redundant,
+        When::RedundantClassical => redundant && classical(s),
+    }
+}
+
+/// Sets `path` of the setup in force to `value`: the run follows, an error (the core's words)
+/// goes to the messages.
+fn apply(lab: Lab, runner: ArmRunner, path: &str, value: serde_json::Value) {
+    let next = lab
+        .arm
+        .setup
+        .with_untracked(|s| s.as_ref().map(|s| s.with(path, value)));
+    match next {
+        Some(Ok(s)) => runner.set(Some(s)),
+        Some(Err(e)) => lab.say(e),
+        None => {}
+    }
+}
 
 /// Opens a URDF file's text as the arm: parsed here by the core's parser; its error (the CLI's
 /// words) goes to the error line and the arm in force stays.
@@ -223,12 +490,12 @@ pub fn RobotPicker() -> impl IntoView {
     }
 }
 
-/// One slider of the URDF arm.
+/// One slider of the URDF arm: `sl` one of [`SLIDERS`] or [`PUSH`], on `axis` (one of three)
+/// of an `axes` slider.
 #[component]
-fn ArmSliderRow(index: usize, #[prop(optional)] axis: Option<usize>) -> impl IntoView {
+fn ArmSliderRow(sl: &'static ArmSlider, #[prop(optional)] axis: Option<usize>) -> impl IntoView {
     let lab = use_lab();
     let runner = use_arm_runner();
-    let sl = &SLIDERS[index];
     let path: String = match axis {
         Some(a) => format!("{}[{a}]", sl.path),
         None => sl.path.to_string(),
@@ -262,22 +529,23 @@ fn ArmSliderRow(index: usize, #[prop(optional)] axis: Option<usize>) -> impl Int
         } else {
             serde_json::json!(v)
         };
-        let next = lab
-            .arm
-            .setup
-            .with_untracked(|s| s.as_ref().map(|s| s.with(&p2, value)));
-        match next {
-            Some(Ok(s)) => runner.set(Some(s)),
-            Some(Err(e)) => lab.say(e),
-            None => {}
+        apply(lab, runner, &p2, value);
+    };
+    // The null-space stiffness keeps its name under every law, in its law's unit (§18.11).
+    let unit = move || {
+        let torque = sl.path == "controller.null_stiffness"
+            && lab.arm.setup.with(|s| s.as_ref().is_some_and(classical));
+        if torque {
+            "N m/rad"
+        } else {
+            sl.unit
         }
     };
-    let wall = sl.path.starts_with("wall.");
     let hidden = move || {
-        wall && !lab
-            .arm
+        let n = lab.arm.shown.with(|s| s.as_ref().map(|s| s.model.n()));
+        !lab.arm
             .setup
-            .with(|s| s.as_ref().is_some_and(|s| s.params.wall.enabled))
+            .with(|s| s.as_ref().is_some_and(|s| offered(sl.when, s, n)))
     };
     let id = format!("arm-{}", path.replace(['.', '[', ']'], "-"));
     view! {
@@ -285,7 +553,7 @@ fn ArmSliderRow(index: usize, #[prop(optional)] axis: Option<usize>) -> impl Int
             <label for=id.clone()>{label}</label>
             <input type="range" id=id data-arm-param=path min=sl.min max=sl.max step=sl.step
                 prop:value=move || value().to_string() on:input=set/>
-            <output>{move || format!("{} {}", impedance_plot::axis::short(value2()), sl.unit)}</output>
+            <output>{move || format!("{} {}", impedance_plot::axis::short(value2()), unit())}</output>
         </div>
     }
 }
@@ -317,6 +585,14 @@ pub fn ArmControls() -> impl IntoView {
             None => {}
         }
     };
+    let kind = move || {
+        lab.arm.setup.with(|s| {
+            s.as_ref()
+                .and_then(|s| s.value("controller.kind"))
+                .map(|v| crate::robot::setup::text(&v))
+                .unwrap_or_default()
+        })
+    };
     let reset = move |_| {
         let next = lab.arm.setup.with_untracked(|s| {
             s.as_ref()
@@ -335,13 +611,32 @@ pub fn ArmControls() -> impl IntoView {
                     {move || scenarios().iter().map(|&n| view! { <option value=n>{format!("{n}: {}", scenario_text(n))}</option> }).collect_view()}
                 </select>
             </div>
-            {(0..3).map(|i| view! {
-                <ArmSliderRow index=i/>
-                <details class="axes"><summary>"per axis"</summary>
-                    <ArmSliderRow index=i axis=0/> <ArmSliderRow index=i axis=1/> <ArmSliderRow index=i axis=2/>
-                </details>
+            <div class="row">
+                <label for="arm-controller-kind">"Controller"</label>
+                <select id="arm-controller-kind" data-arm-choice="controller.kind" prop:value=kind
+                    on:change=move |ev| apply(lab, runner, "controller.kind", serde_json::Value::String(event_target_value(&ev)))>
+                    {KINDS.iter().map(|&(v, t)| view! { <option value=v>{t}</option> }).collect_view()}
+                </select>
+            </div>
+            <p class="hint" id="arm-classical-note" hidden=move || !lab.arm.setup.with(|s| s.as_ref().is_some_and(classical))>
+                "Classical (§19): no filter, so Md and the gains of (47) do not act; the arm shows its own mass."
+            </p>
+            {SLIDERS[..AXES].iter().map(|sl| {
+                let hidden = move || {
+                    let n = lab.arm.shown.with(|s| s.as_ref().map(|s| s.model.n()));
+                    !lab.arm.setup.with(|s| s.as_ref().is_some_and(|s| offered(sl.when, s, n)))
+                };
+                view! {
+                    <ArmSliderRow sl=sl/>
+                    <details class="axes" hidden=hidden><summary>"per axis"</summary>
+                        <ArmSliderRow sl=sl axis=0/> <ArmSliderRow sl=sl axis=1/> <ArmSliderRow sl=sl axis=2/>
+                    </details>
+                }
             }).collect_view()}
-            {(3..SLIDERS.len()).map(|i| view! { <ArmSliderRow index=i/> }).collect_view()}
+            {SLIDERS[AXES..].iter().map(|sl| view! { <ArmSliderRow sl=sl/> }).collect_view()}
+            <details class="axes arm-push" id="arm-push"><summary>"Push on the tool: force and torque"</summary>
+                {PUSH.iter().map(|sl| view! { <ArmSliderRow sl=sl/> }).collect_view()}
+            </details>
             <div class="buttons">
                 <button id="arm-reset" on:click=reset>"Reset to the scenario"</button>
                 <button id="arm-pin" on:click=move |_| lab.arm.ghost.set(lab.arm.shown.get_untracked())>"Pin as ghost"</button>
@@ -349,7 +644,9 @@ pub fn ArmControls() -> impl IntoView {
             </div>
             <div class="buttons">
                 <button id="arm-export-csv" title="Byte for byte impedance-lab run --csv" on:click=move |_| export_csv(lab, false)>"Export CSV"</button>
-                <button id="arm-export-csv-terms" on:click=move |_| export_csv(lab, true)>"CSV with the terms of (47)"</button>
+                <button id="arm-export-csv-terms" on:click=move |_| export_csv(lab, true)>
+                    {move || if lab.arm.setup.with(|s| s.as_ref().is_some_and(classical)) { "CSV with the terms of §19" } else { "CSV with the terms of (47)" }}
+                </button>
                 <button id="arm-export-json" on:click=move |_| {
                     let text = lab.arm.setup.with_untracked(|s| s.as_ref().map(|s| s.params.to_json()));
                     if let Some(t) = text {
@@ -360,6 +657,187 @@ pub fn ArmControls() -> impl IntoView {
                 }>"Parameters (JSON)"</button>
             </div>
             <p class="hint" id="arm-cli">{move || lab.arm.setup.with(|s| s.as_ref().map(|s| format!("impedance-lab run {}", s.cli_args().join(" "))))}</p>
+        </section>
+    }
+}
+
+/// The numeric paths an arm's sweep offers: every slider's, per axis for the three-axis ones.
+fn sweep_paths() -> Vec<(String, String)> {
+    let mut out = Vec::new();
+    for sl in SLIDERS.iter().chain(&PUSH) {
+        if sl.axes {
+            for (a, n) in ["x", "y", "z"].iter().enumerate() {
+                out.push((format!("{}[{a}]", sl.path), format!("{} {n}", sl.label)));
+            }
+        } else {
+            out.push((sl.path.to_string(), sl.label.to_string()));
+        }
+    }
+    out
+}
+
+/// A CSV cell as the table shows it: a number to 6 significant digits, anything else as it is
+/// (the CSV keeps every digit).
+fn short(cell: &str) -> String {
+    match cell.parse::<f64>() {
+        Ok(v) if v.is_finite() && v != 0.0 => {
+            let digits = (5 - libm::floor(libm::log10(v.abs())) as i32).clamp(0, 12) as usize;
+            format!("{v:.digits$}")
+        }
+        _ => cell.to_string(),
+    }
+}
+
+/// The Sweep panel of a URDF arm: a grid over one of its parameters on the pool of workers,
+/// the metric chosen per run in a table, the CSV `impedance-lab sweep` writes.
+#[component]
+pub fn ArmSweepPanel() -> impl IntoView {
+    let lab = use_lab();
+    let sweeper = use_arm_sweeper();
+    let paths = sweep_paths();
+    let path = RwSignal::new("impedance.stiffness[2]".to_string());
+    let start = RwSignal::new(100.0);
+    let stop = RwSignal::new(400.0);
+    let count = RwSignal::new(3u32);
+    let metric = RwSignal::new("max_error_after_50ms_mm".to_string());
+    // A new parameter: its range around the value in force.
+    let pick = move |ev: leptos::ev::Event| {
+        let p = event_target_value(&ev);
+        let v = lab
+            .arm
+            .setup
+            .with_untracked(|s| {
+                s.as_ref()
+                    .and_then(|s| s.value(&p))
+                    .and_then(|v| v.as_f64())
+            })
+            .unwrap_or(0.0);
+        let (a, b) = if v > 0.0 {
+            (v * 0.5, v * 2.0)
+        } else {
+            (0.0, 1.0)
+        };
+        start.set(a);
+        stop.set(b);
+        path.set(p);
+    };
+    let run = move |_| {
+        let Some(setup) = lab.arm.setup.get_untracked() else {
+            return;
+        };
+        let axis = axis(
+            &path.get_untracked(),
+            start.get_untracked(),
+            stop.get_untracked(),
+            count.get_untracked(),
+        );
+        match axis {
+            Ok(a) => sweeper.start(&setup, a),
+            Err(e) => lab.say(format!("Sweep: {e}")),
+        }
+    };
+    let number = |sig: RwSignal<f64>| {
+        move |ev: leptos::ev::Event| match crate::controls::parse_number(&event_target_value(&ev)) {
+            Ok(v) => sig.set(v),
+            Err(e) => lab.say(format!("Sweep: {e}")),
+        }
+    };
+    let set_count = move |ev: leptos::ev::Event| match event_target_value(&ev).trim().parse::<u32>()
+    {
+        Ok(n) => count.set(n),
+        Err(_) => lab.say("Sweep: the number of runs is a whole number".to_string()),
+    };
+    let columns = move || {
+        sweeper.view.with(|v| {
+            v.header
+                .trim_end()
+                .split(',')
+                .map(str::to_string)
+                .collect::<Vec<_>>()
+        })
+    };
+    let metrics = move || {
+        columns()
+            .into_iter()
+            .skip_while(|c| !c.starts_with("max_error_mm"))
+            .filter(|c| c != "error")
+            .collect::<Vec<_>>()
+    };
+    let progress = move || {
+        sweeper.view.with(|v| match v.state {
+            "idle" => String::new(),
+            "failed" => v.message.clone(),
+            s => format!("{s}: {} of {} runs", v.done, v.total),
+        })
+    };
+    // The rows' varied value, the chosen metric and the error.
+    let table = move || {
+        let cols = columns();
+        let m = metric.get();
+        let at = cols.iter().position(|c| *c == m);
+        sweeper.view.with(|v| {
+            v.rows
+                .iter()
+                .map(|r| {
+                    let cells: Vec<&str> = r.split(',').collect();
+                    let cell = |i: Option<usize>| {
+                        i.and_then(|i| cells.get(i))
+                            .copied()
+                            .unwrap_or("")
+                            .to_string()
+                    };
+                    let error = cells
+                        .get(cols.len().saturating_sub(1)..)
+                        .map(|e| e.join(","))
+                        .unwrap_or_default();
+                    (short(&cell(Some(1))), short(&cell(at)), error)
+                })
+                .collect::<Vec<_>>()
+        })
+    };
+    view! {
+        <section class="group arm-sweep-group" id="arm-sweep">
+            <h2>"Sweep"</h2>
+            <div class="row">
+                <label for="arm-sweep-path">"Parameter"</label>
+                <select id="arm-sweep-path" prop:value=move || path.get() on:change=pick>
+                    {paths.into_iter().map(|(p, t)| view! { <option value=p.clone()>{format!("{t} ({p})")}</option> }).collect_view()}
+                </select>
+            </div>
+            <div class="row sweep-range">
+                <label class="sweep-num"><span>"from"</span>
+                    <input type="number" id="arm-sweep-start" step="any" prop:value=move || crate::controls::format_number(start.get()) on:change=number(start)/></label>
+                <label class="sweep-num"><span>"to"</span>
+                    <input type="number" id="arm-sweep-stop" step="any" prop:value=move || crate::controls::format_number(stop.get()) on:change=number(stop)/></label>
+                <label class="sweep-num"><span>"runs"</span>
+                    <input type="number" id="arm-sweep-count" step="1" min="1" max=MAX_RUNS prop:value=move || count.get().to_string()
+                        on:change=set_count/></label>
+            </div>
+            <div class="buttons">
+                <button id="arm-sweep-run" title="A grid of runs on the pool of workers, as impedance-lab sweep --grid" on:click=run>"Run the sweep"</button>
+                <button id="arm-sweep-cancel" disabled=move || sweeper.view.with(|v| v.state != "running") on:click=move |_| sweeper.cancel()>"Cancel"</button>
+                <button id="arm-sweep-csv" disabled=move || sweeper.view.with(|v| v.csv().is_none()) on:click=move |_| {
+                    if let Some(t) = sweeper.view.with_untracked(|v| v.csv()) {
+                        if let Err(e) = download_text("impedance-lab-sweep.csv", &t, "text/csv") {
+                            lab.say(e);
+                        }
+                    }
+                }>"Export CSV"</button>
+            </div>
+            <p class="hint" id="arm-sweep-progress" role="status">{progress}</p>
+            <div class="row" hidden=move || sweeper.view.with(|v| v.header.is_empty())>
+                <label for="arm-sweep-metric">"Metric"</label>
+                <select id="arm-sweep-metric" prop:value=move || metric.get() on:change=move |ev| metric.set(event_target_value(&ev))>
+                    {move || metrics().into_iter().map(|m| view! { <option value=m.clone() selected=m == metric.get_untracked()>{m.clone()}</option> }).collect_view()}
+                </select>
+            </div>
+            <table class="arm-sweep-table" id="arm-sweep-table" style="display: block; max-width: 100%; overflow-x: auto"
+                hidden=move || sweeper.view.with(|v| v.rows.is_empty())>
+                <thead><tr><th>{move || path.get()}</th><th>{move || metric.get()}</th><th>"error"</th></tr></thead>
+                <tbody>
+                    {move || table().into_iter().map(|(v, m, e)| view! { <tr><td>{v}</td><td>{m}</td><td>{e}</td></tr> }).collect_view()}
+                </tbody>
+            </table>
         </section>
     }
 }
@@ -583,4 +1061,70 @@ pub fn ArmPane() -> impl IntoView {
 /// The URL fields of the arm (for the one URL writer).
 pub fn url_text(lab: Lab) -> Option<String> {
     lab.arm.setup.with(|s| s.as_ref().map(url::write))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_sweep_table_shows_six_digits() {
+        assert_eq!(short("0.6002080034899648"), "0.600208");
+        assert_eq!(short("1234.5678"), "1234.57");
+        assert_eq!(short("0"), "0");
+        assert_eq!(short(""), "");
+        assert_eq!(short("failed"), "failed");
+    }
+
+    #[test]
+    fn the_sliders_follow_the_law_the_task_and_the_redundancy() {
+        let panda = ArmSetup::default_of(Robot::Panda).unwrap();
+        let classical = panda
+            .with("controller.kind", serde_json::json!("classical"))
+            .unwrap();
+        let ur5 = ArmSetup::default_of(Robot::Ur5).unwrap();
+        let position = panda
+            .with("robot.task", serde_json::json!("position"))
+            .unwrap();
+        let table = ArmSetup::new(Robot::Panda, "panda-table", Vec::new()).unwrap();
+        // (setup, joints on screen, [Filtered, Pose, Redundant, RedundantClassical, Wall])
+        let cases = [
+            (&panda, Some(7), [true, true, true, false, false]),
+            (&classical, Some(7), [false, true, true, true, false]),
+            (&ur5, Some(6), [true, true, false, false, false]),
+            (&position, Some(7), [true, false, true, false, false]),
+            (&table, Some(7), [true, true, true, false, true]),
+            (&classical, None, [false, true, true, true, false]),
+        ];
+        for (s, n, want) in cases {
+            let got = [
+                When::Filtered,
+                When::Pose,
+                When::Redundant,
+                When::RedundantClassical,
+                When::Wall,
+            ]
+            .map(|w| offered(w, s, n));
+            assert_eq!(got, want, "{:?} {n:?}", s.sets);
+            assert!(offered(When::Always, s, n));
+        }
+        // Every slider's path is a parameter of the arm, and each range lies within the core's.
+        for sl in SLIDERS.iter().chain(&PUSH) {
+            let path = if sl.axes {
+                format!("{}[0]", sl.path)
+            } else {
+                sl.path.to_string()
+            };
+            assert!(panda.value(&path).is_some(), "{path}");
+            for v in [sl.min, sl.max] {
+                let value = if sl.axes {
+                    serde_json::json!([v, v, v])
+                } else {
+                    serde_json::json!(v)
+                };
+                assert!(panda.with(sl.path, value).is_ok(), "{} = {v}", sl.path);
+            }
+        }
+        assert_eq!(SLIDERS[..AXES].iter().filter(|s| s.axes).count(), AXES);
+    }
 }
