@@ -193,3 +193,27 @@ fn dense_values_round_trip() {
     let d = <nalgebra::DVector<f64>>::from_values((3, 1), &[1.0, 2.0, 3.0]).unwrap();
     assert_eq!(d.zeros_like().shape(), (3, 1));
 }
+
+/// New parameters for a running loop keep a law from outside (docs/model.md §7): `set_params`
+/// changes gains and the plant, not who computes the torque.
+#[wasm_bindgen_test(unsupported = test)]
+fn set_params_keeps_a_law_from_outside() {
+    let mut p = short(Scenario::Paper1, 0.01);
+    p.controller.torque_limit = Some(5.0);
+    p.sim.record_every = 1;
+    let mut st = impedance_core::Stepper::with_law(&p, Law::Custom(Arc::new(Hard))).unwrap();
+    st.advance(3, impedance_core::environment::External::None, |_| {})
+        .unwrap();
+    p.controller.gamma *= 2.0;
+    st.set_params(&p).unwrap();
+    let mut taus = Vec::new();
+    st.advance(5, impedance_core::environment::External::None, |s| {
+        taus.push(s.tau)
+    })
+    .unwrap();
+    assert_eq!(taus.len(), 5, "one sample per step");
+    assert!(
+        taus.iter().all(|t| *t == [5.0, -5.0]),
+        "the built-in law took over: {taus:?}"
+    );
+}

@@ -407,3 +407,26 @@ fn a_clock_restarted_mid_run_ticks_from_the_restart() {
         "the held torque changes only at the ticks"
     );
 }
+
+/// `set_params` restarts the tick clock even when the rate is unchanged: the new controller acts
+/// at once, then every `steps_per_tick` steps from there (docs/model.md §13).
+#[wasm_bindgen_test(unsupported = test)]
+fn set_params_at_the_same_rate_ticks_at_once() {
+    let mut p = short(Scenario::Paper1, 0.1);
+    p.sim.record_every = 1;
+    p.controller.rate_hz = Some(1.0 / (10.0 * p.sim.dt));
+    let mut st = Stepper::new(&p).unwrap();
+    st.advance(3, External::None, |_| {}).unwrap();
+    p.controller.gamma *= 2.0;
+    st.set_params(&p).unwrap();
+    let mut taus = Vec::new();
+    st.advance(30, External::None, |s| taus.push(s.tau))
+        .unwrap();
+    // taus[i] is the torque at step 3 + i: the ticks are at 3 (the restart), 13 and 23, not at
+    // the old clock's 10, 20 and 30.
+    let changes: Vec<u64> = (1..taus.len())
+        .filter(|&i| taus[i] != taus[i - 1])
+        .map(|i| 3 + i as u64)
+        .collect();
+    assert_eq!(changes, vec![13, 23], "the restarted clock's ticks");
+}
