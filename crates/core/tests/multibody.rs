@@ -284,3 +284,60 @@ fn regressor_products_equal_those_of_the_formed_w() {
         }
     }
 }
+
+/// The plant's `M` (docs/model.md §18's payload): a CRBA of the parameters with a point mass
+/// added to the last body equals the URDF's `M` plus `Model::add_point_mass`, for masses and
+/// offsets (tool frame) of either sign, to rounding.
+#[wasm_bindgen_test(unsupported = test)]
+fn a_point_mass_adds_m_jc_transpose_jc() {
+    let mut rng = Rng::new(47);
+    for model in arms() {
+        let n = model.n();
+        let mut data = Data::new(&model);
+        for case in 0..CASES {
+            let q = random(&mut rng, n, -3.0, 3.0);
+            let mass = rng.range(0.1, 5.0);
+            let offset = if case % 3 == 0 {
+                [0.0; 3]
+            } else {
+                [
+                    rng.range(-0.2, 0.2),
+                    rng.range(-0.2, 0.2),
+                    rng.range(-0.2, 0.2),
+                ]
+            };
+            let mut p = model.p.clone();
+            let payload = model.payload(mass, &offset);
+            for (k, v) in payload.iter().enumerate() {
+                p[10 * (n - 1) + k] += v;
+            }
+            model.forward(&mut data, &q).unwrap();
+            model.jacobian(&mut data);
+            model.crba(&mut data, &p);
+            let want = data.m.clone();
+            model.crba(&mut data, &model.p);
+            let base = data.m.clone();
+            let mut got = base.clone();
+            model.add_point_mass(&data, mass, &offset, &mut got);
+            let diff: Vec<f64> = got.iter().zip(&want).map(|(a, b)| a - b).collect();
+            assert!(
+                max_abs(&diff) <= 1e-13 * max_abs(&want),
+                "{} case {case}: |M(p + payload) - (M(p) + m Jc^T Jc)| = {:e}",
+                model.name,
+                max_abs(&diff)
+            );
+            // The payload's share is far above the difference: the term is what closes it.
+            let share: Vec<f64> = want.iter().zip(&base).map(|(a, b)| a - b).collect();
+            assert!(
+                max_abs(&share) > 1e6 * max_abs(&diff),
+                "{} case {case}",
+                model.name
+            );
+            for i in 0..n {
+                for k in 0..n {
+                    assert_eq!(got[i * n + k].to_bits(), got[k * n + i].to_bits());
+                }
+            }
+        }
+    }
+}

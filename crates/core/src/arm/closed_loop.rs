@@ -162,6 +162,9 @@ pub struct ArmLoop {
     p_plant: Vec<f64>,
     /// The controller's model: the arm with `p^`.
     estimate: SerialModel,
+    /// Whether `p^` is the URDF's `p`, bit for bit: the plant's `M` then starts from the law's
+    /// `M^` at the same `q` instead of a CRBA of its own.
+    share_mass: bool,
     task: Task,
     m: usize,
     rows: [usize; 6],
@@ -237,6 +240,11 @@ fn plant_parameters(model: &Model, plant: &ArmPlantParams) -> Vec<f64> {
         p[10 * (n - 1) + k] += v;
     }
     p
+}
+
+/// Whether `a` and `b` are the same numbers, bit for bit.
+fn same_bits(a: &[f64], b: &[f64]) -> bool {
+    a.len() == b.len() && a.iter().zip(b).all(|(x, y)| x.to_bits() == y.to_bits())
 }
 
 /// The wall's unit normal (zero for a zero normal, which validation refuses for a wall in use).
@@ -452,6 +460,7 @@ impl ArmLoop {
             params: params.clone(),
             data,
             p_plant,
+            share_mass: same_bits(&p_hat, &model.p),
             estimate: SerialModel::new(model.clone(), &p_hat),
             task,
             m,
@@ -533,6 +542,7 @@ impl ArmLoop {
             )));
         }
         self.estimate = SerialModel::new(self.model.clone(), p_hat);
+        self.share_mass = same_bits(p_hat, &self.model.p);
         Ok(())
     }
 
@@ -1000,11 +1010,20 @@ impl ArmLoop {
             let k = Kinematics { p, rot, pdot, w };
             self.run_law(t, q, qd, &k, &des, [xt, xt_dot, xt_ddot], &rt, fe3, phi)?;
         }
-        // The plant (1): M qdd = tau - (C qd + G) - friction - J^T Fe.
+        // The plant (1): M qdd = tau - (C qd + G) - friction - J^T Fe, with the plant's
+        // `M = M(p) + m J_c^T J_c`: the URDF's (the law's `M^` at this `q` when `p^` is the
+        // URDF's `p`) and the payload, a point mass (docs/model.md §18).
         let model = &self.model;
+        let shared = self.share_mass && self.estimate.mass_at(q, &mut self.mchol);
         let data = &mut self.data;
-        model.crba(data, &self.p_plant);
-        self.mchol.copy_from_slice(&data.m);
+        if !shared {
+            model.crba(data, &model.p);
+            self.mchol.copy_from_slice(&data.m);
+        }
+        let pl = &self.params.plant;
+        if pl.payload_mass != 0.0 {
+            model.add_point_mass(data, pl.payload_mass, &pl.payload_offset, &mut self.mchol);
+        }
         let _ = model.rnea(data, &self.p_plant, qd, &self.zeros, &mut self.h);
         let tau = &self.out.control.tau;
         let qdd = &mut ds[n..2 * n];

@@ -101,6 +101,19 @@ pub struct SerialModel {
 struct Workspace {
     data: Data,
     q: Option<Vec<f64>>,
+    /// Whether `data.m` holds `M^` at `q` (computed once per `q`, read by the law and the plant).
+    mass: bool,
+}
+
+impl Workspace {
+    /// `M^` at the workspace's `q` (n x n, row-major): the CRBA with `p_hat`, run once per `q`.
+    fn mass(&mut self, model: &Model, p_hat: &[f64]) -> &[f64] {
+        if !self.mass {
+            model.crba(&mut self.data, p_hat);
+            self.mass = true;
+        }
+        &self.data.m
+    }
 }
 
 impl std::ops::Deref for Workspace {
@@ -123,6 +136,7 @@ impl SerialModel {
             data: Mutex::new(Workspace {
                 data: Data::new(&model),
                 q: None,
+                mass: false,
             }),
             model,
             p_hat: p_hat.into(),
@@ -148,6 +162,7 @@ impl SerialModel {
             last.len() == q.len() && last.iter().zip(q).all(|(a, b)| a.to_bits() == b.to_bits())
         });
         if !same {
+            d.mass = false;
             // The length is the arm's by construction of the observation: this cannot fail.
             let ok = self.model.forward(&mut d.data, q).is_ok();
             match (&mut d.q, ok) {
@@ -171,6 +186,12 @@ impl SerialModel {
             return;
         }
         let mut d = self.data.lock().unwrap_or_else(|e| e.into_inner());
+        let same = d.q.as_ref().is_some_and(|last| {
+            last.len() == n && last.iter().zip(q).all(|(a, b)| a.to_bits() == b.to_bits())
+        });
+        if !same {
+            d.mass = false;
+        }
         d.data.rel.copy_from_slice(&data.rel);
         d.data.world.copy_from_slice(&data.world);
         d.data.axis.copy_from_slice(&data.axis);
@@ -178,6 +199,26 @@ impl SerialModel {
         match &mut d.q {
             Some(last) if last.len() == n => last.copy_from_slice(q),
             slot => *slot = Some(q.to_vec()),
+        }
+    }
+}
+
+impl SerialModel {
+    /// Copies `M^(q)` into `out` (n x n, row-major) when the workspace holds it at this `q`, bit
+    /// for bit (the law computed it at this evaluation): the plant, whose `M` is the URDF's plus
+    /// the payload, then needs no CRBA of its own when `p^` is the URDF's `p`. `false`, and
+    /// nothing copied, otherwise.
+    pub fn mass_at(&self, q: &[f64], out: &mut [f64]) -> bool {
+        let d = self.data.lock().unwrap_or_else(|e| e.into_inner());
+        let at_q = d.mass
+            && d.q.as_ref().is_some_and(|last| {
+                last.len() == q.len() && last.iter().zip(q).all(|(a, b)| a.to_bits() == b.to_bits())
+            });
+        if at_q && out.len() == d.data.m.len() {
+            out.copy_from_slice(&d.data.m);
+            true
+        } else {
+            false
         }
     }
 }
@@ -236,8 +277,7 @@ impl Dynamics<Serial> for SerialModel {
     fn mass(&self, _: &SerialPose, q: &DVector<f64>) -> DMatrix<f64> {
         let n = self.model.n();
         let mut d = self.at(q.as_slice());
-        self.model.crba(&mut d, &self.p_hat);
-        DMatrix::from_row_slice(n, n, &d.m)
+        DMatrix::from_row_slice(n, n, d.mass(&self.model, &self.p_hat))
     }
 
     /// The Christoffel `C^(q, qd)`, column by column (n passes).
@@ -447,8 +487,7 @@ impl Controller<Serial> for SerialRobust {
             ForceMap::Inverse | ForceMap::None => t.force.fill(0.0),
         }
         // gamma M^ S_q, and V.
-        model.crba(&mut data, p_hat);
-        sc.m_hat.copy_from_slice(&data.m);
+        sc.m_hat.copy_from_slice(data.mass(model, p_hat));
         let mut v = 0.0;
         for i in 0..n {
             let ms: f64 = (0..n).map(|k| sc.m_hat[i * n + k] * s_q[k]).sum();

@@ -3,6 +3,7 @@
 
 use super::spatial::{Force, Inertia, Motion};
 use super::{Data, JointKind, Model};
+use nalgebra::Vector3;
 
 /// The motion subspace of a joint: `(axis, 0)` (revolute) or `(0, axis)` (prismatic).
 #[inline(always)]
@@ -52,6 +53,45 @@ impl Model {
                 let v = project(jk.kind, &jk.axis, &f);
                 data.m[k * n + i] = v;
                 data.m[i * n + k] = v;
+            }
+        }
+    }
+}
+
+impl Model {
+    /// Adds a point mass's share of `M(q)`, `mass J_c^T J_c`, to `m` (n x n, row-major), after
+    /// [`Model::forward`] and [`Model::jacobian`]: `J_c` is the linear Jacobian of the point at
+    /// `offset` (m, tool frame), column `i` `J_v,i + J_w,i x (R offset)` with `R` the tool's
+    /// rotation. A point mass has no rotational inertia about itself, so its kinetic energy is
+    /// `mass |v_c|^2 / 2` and this is all it adds to `M` (docs/model.md §18's payload): the
+    /// plant's `M` is the URDF's `M` plus this, one CRBA fewer than a CRBA of the plant's `p`,
+    /// and the same matrix up to rounding.
+    pub fn add_point_mass(&self, data: &Data, mass: f64, offset: &[f64; 3], m: &mut [f64]) {
+        let n = self.n();
+        let j = &data.j;
+        let zero = offset.iter().all(|x| *x == 0.0);
+        let r = data.tool.e * Vector3::new(offset[0], offset[1], offset[2]);
+        let col = |i: usize| {
+            let v = Vector3::new(j[i], j[n + i], j[2 * n + i]);
+            if zero {
+                v
+            } else {
+                v + Vector3::new(j[3 * n + i], j[4 * n + i], j[5 * n + i]).cross(&r)
+            }
+        };
+        let mut c = [Vector3::zeros(); super::MAX_JOINTS];
+        for (i, ci) in c.iter_mut().enumerate().take(n) {
+            *ci = col(i);
+        }
+        for i in 0..n {
+            let ci = c[i];
+            for k in 0..=i {
+                let ck = c[k];
+                let v = mass * (ci.x * ck.x + ci.y * ck.y + ci.z * ck.z);
+                m[i * n + k] += v;
+                if k != i {
+                    m[k * n + i] += v;
+                }
             }
         }
     }
