@@ -60,6 +60,62 @@ pub fn reference_velocity(
     qp_ddot: &mut [f64],
     scratch: &mut [f64],
 ) -> Result<(), TaskError> {
+    // The Panda's pose task (m = 6, n = 7) as a copy whose loops the compiler unrolls for the
+    // constant sizes: the same operations in the same order, the same bits.
+    if m == 6 && n == 7 {
+        return reference_velocity_of(
+            j,
+            jdot,
+            6,
+            7,
+            xp_dot,
+            xp_ddot,
+            q,
+            qd,
+            q_rest,
+            k_null,
+            singular_threshold,
+            qp_dot,
+            qp_ddot,
+            scratch,
+        );
+    }
+    reference_velocity_of(
+        j,
+        jdot,
+        m,
+        n,
+        xp_dot,
+        xp_ddot,
+        q,
+        qd,
+        q_rest,
+        k_null,
+        singular_threshold,
+        qp_dot,
+        qp_ddot,
+        scratch,
+    )
+}
+
+#[allow(clippy::too_many_arguments)]
+#[inline(always)]
+fn reference_velocity_of(
+    j: &[f64],
+    jdot: &[f64],
+    m: usize,
+    n: usize,
+    xp_dot: &[f64],
+    xp_ddot: &[f64],
+    q: &[f64],
+    qd: &[f64],
+    q_rest: &[f64],
+    k_null: f64,
+    singular_threshold: f64,
+    qp_dot: &mut [f64],
+    qp_ddot: &mut [f64],
+    scratch: &mut [f64],
+) -> Result<(), TaskError> {
     // Row `r` of `a` (m x n) times `x`, over slices (no index checks): the same products summed
     // in the same order.
     let mat = |a: &[f64], x: &[f64], r: usize| -> f64 {

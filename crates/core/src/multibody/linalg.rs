@@ -6,6 +6,17 @@
 /// Cholesky factor `L` (the upper triangle is left as it was). `false` when `a` is not positive
 /// definite.
 pub fn cholesky(a: &mut [f64], n: usize) -> bool {
+    // The arms' sizes (J J^T of a pose task, the Panda's M) as copies whose loops the compiler
+    // unrolls for the constant `n`: the same operations in the same order, the same bits.
+    match n {
+        6 => cholesky_of(a, 6),
+        7 => cholesky_of(a, 7),
+        _ => cholesky_of(a, n),
+    }
+}
+
+#[inline(always)]
+fn cholesky_of(a: &mut [f64], n: usize) -> bool {
     if a.len() < n * n {
         return false;
     }
@@ -34,6 +45,16 @@ pub fn cholesky(a: &mut [f64], n: usize) -> bool {
 
 /// Solves `L L^T x = b` in place with the factor of [`cholesky`].
 pub fn cholesky_solve(l: &[f64], n: usize, b: &mut [f64]) {
+    // As in `cholesky`: copies for the arms' sizes, the same bits.
+    match n {
+        6 => cholesky_solve_of(l, 6, b),
+        7 => cholesky_solve_of(l, 7, b),
+        _ => cholesky_solve_of(l, n, b),
+    }
+}
+
+#[inline(always)]
+fn cholesky_solve_of(l: &[f64], n: usize, b: &mut [f64]) {
     if n == 0 {
         return;
     }
