@@ -834,13 +834,16 @@ impl ArmLoop {
             &rt,
             fe_m,
             phi,
+            n,
         )
     }
 
     /// The law on an observation of `q`, `qd` (whose kinematics `k` are in the workspace), the
     /// desired and modified targets and the force `fe`; the command into [`ArmLoop::out`], its
     /// torque checked and clamped to the actuator's limits.
+    /// `n` is the arm's number of joints.
     #[allow(clippy::too_many_arguments)]
+    #[inline(always)]
     fn run_law(
         &mut self,
         t: f64,
@@ -852,8 +855,8 @@ impl ArmLoop {
         rt: &RotTarget,
         fe: [f64; 3],
         phi: [f64; 2],
+        n: usize,
     ) -> Result<(), ArmEvalError> {
-        let n = self.model.n();
         let [xt, xt_dot, xt_ddot] = target;
         let (p, rot, pdot, w) = (k.p, k.rot, k.pdot, k.w);
         let (e_o, e_o_dot) = orientation_error(&rt.r, &rt.w, &rot, &w);
@@ -974,7 +977,25 @@ impl ArmLoop {
         held: Option<([f64; 3], [f64; 3])>,
         ds: &mut [f64],
     ) -> Result<(), ArmEvalError> {
-        let n = self.model.n();
+        // The Panda's n = 7 as a copy whose short loops the compiler unrolls for the constant:
+        // the same operations in the same order, the same bits.
+        match self.model.n() {
+            7 => self.eval_of(t, s, ext, held, ds, 7),
+            n => self.eval_of(t, s, ext, held, ds, n),
+        }
+    }
+
+    /// [`ArmLoop::eval_with`] for the arm's `n` joints.
+    #[inline(always)]
+    fn eval_of(
+        &mut self,
+        t: f64,
+        s: &[f64],
+        ext: &ArmExternal,
+        held: Option<([f64; 3], [f64; 3])>,
+        ds: &mut [f64],
+        n: usize,
+    ) -> Result<(), ArmEvalError> {
         let (q, rest) = s.split_at(n);
         let (qd, rest) = rest.split_at(n);
         let y = &rest[0..3];
@@ -1008,7 +1029,7 @@ impl ArmLoop {
         }
         if held.is_none() {
             let k = Kinematics { p, rot, pdot, w };
-            self.run_law(t, q, qd, &k, &des, [xt, xt_dot, xt_ddot], &rt, fe3, phi)?;
+            self.run_law(t, q, qd, &k, &des, [xt, xt_dot, xt_ddot], &rt, fe3, phi, n)?;
         }
         // The plant (1): M qdd = tau - (C qd + G) - friction - J^T Fe, with the plant's
         // `M = M(p) + m J_c^T J_c`: the URDF's (the law's `M^` at this `q` when `p^` is the

@@ -387,8 +387,25 @@ impl Controller<Serial> for SerialRobust {
         o: &Observation<'_, Serial>,
         out: &mut Command<Serial>,
     ) -> Result<(), ControlError> {
+        // The Panda's n = 7 as a copy whose short loops the compiler unrolls for the constant:
+        // the same operations in the same order, the same bits.
+        match o.q.len() {
+            7 => self.control_of(o, out, 7),
+            n => self.control_of(o, out, n),
+        }
+    }
+}
+
+impl SerialRobust {
+    /// [`Controller::control_into`] for `n = o.q.len()` joints.
+    #[inline(always)]
+    fn control_of(
+        &self,
+        o: &Observation<'_, Serial>,
+        out: &mut Command<Serial>,
+        n: usize,
+    ) -> Result<(), ControlError> {
         let c = &self.c;
-        let n = o.q.len();
         let pose = &o.pose;
         let m = pose.m;
         let mut guard = self.scratch.lock().unwrap_or_else(|e| e.into_inner());
