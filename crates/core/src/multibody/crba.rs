@@ -67,31 +67,52 @@ impl Model {
     /// plant's `M` is the URDF's `M` plus this, one CRBA fewer than a CRBA of the plant's `p`,
     /// and the same matrix up to rounding.
     pub fn add_point_mass(&self, data: &Data, mass: f64, offset: &[f64; 3], m: &mut [f64]) {
-        let n = self.n();
-        let j = &data.j;
-        let zero = offset.iter().all(|x| *x == 0.0);
-        let r = data.tool.e * Vector3::new(offset[0], offset[1], offset[2]);
-        let col = |i: usize| {
-            let v = Vector3::new(j[i], j[n + i], j[2 * n + i]);
-            if zero {
-                v
-            } else {
-                v + Vector3::new(j[3 * n + i], j[4 * n + i], j[5 * n + i]).cross(&r)
+        // The Panda's n = 7 as a copy with its loops unrolled: the same operations, the same bits.
+        match self.n() {
+            7 => self.add_point_mass_of(data, mass, offset, m, 7),
+            n => self.add_point_mass_of(data, mass, offset, m, n),
+        }
+    }
+
+    #[inline(always)]
+    fn add_point_mass_of(
+        &self,
+        data: &Data,
+        mass: f64,
+        offset: &[f64; 3],
+        m: &mut [f64],
+        n: usize,
+    ) {
+        let j = &data.j[..6 * n];
+        let m = &mut m[..n * n];
+        let (lin, ang) = j.split_at(3 * n);
+        let (r0, rest) = lin.split_at(n);
+        let (r1, r2) = rest.split_at(n);
+        let mut put = |i: usize, k: usize, v: f64| {
+            m[i * n + k] += v;
+            if k != i {
+                m[k * n + i] += v;
             }
         };
-        let mut c = [Vector3::zeros(); super::MAX_JOINTS];
-        for (i, ci) in c.iter_mut().enumerate().take(n) {
-            *ci = col(i);
-        }
-        for i in 0..n {
-            let ci = c[i];
-            for k in 0..=i {
-                let ck = c[k];
-                let v = mass * (ci.x * ck.x + ci.y * ck.y + ci.z * ck.z);
-                m[i * n + k] += v;
-                if k != i {
-                    m[k * n + i] += v;
+        if offset.iter().all(|x| *x == 0.0) {
+            // The point is the tool's origin: J_c is J's linear rows.
+            for i in 0..n {
+                for k in 0..=i {
+                    put(i, k, mass * (r0[i] * r0[k] + r1[i] * r1[k] + r2[i] * r2[k]));
                 }
+            }
+            return;
+        }
+        let r = data.tool.e * Vector3::new(offset[0], offset[1], offset[2]);
+        let col = |i: usize| {
+            Vector3::new(r0[i], r1[i], r2[i])
+                + Vector3::new(ang[i], ang[n + i], ang[2 * n + i]).cross(&r)
+        };
+        for i in 0..n {
+            let ci = col(i);
+            for k in 0..=i {
+                let ck = col(k);
+                put(i, k, mass * (ci.x * ck.x + ci.y * ck.y + ci.z * ck.z));
             }
         }
     }
