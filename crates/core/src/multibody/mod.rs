@@ -36,6 +36,8 @@ mod model;
 pub mod regressor;
 pub mod rnea;
 pub mod spatial;
+#[cfg(test)]
+mod test_support;
 
 use nalgebra::Vector3;
 

@@ -377,6 +377,7 @@ impl Model {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::multibody::test_support::{backward, dense_sq, dense_step, Lcg};
     use crate::multibody::ModelOptions;
 
     /// [`Model::regressor_products`] with the dense columns of [`inertia_columns`]: the
@@ -397,17 +398,13 @@ mod tests {
         };
         for (i, j) in model.joints.iter().enumerate() {
             let x = &data.rel[i];
-            let sub = subspace(j.kind, &j.axis);
-            v = x.motion_to_child(&v).add(&sub.scale(qd[i]));
-            vr = x.motion_to_child(&vr).add(&sub.scale(qd_r[i]));
-            w = x.motion_to_child(&w).add(&sub.scale(s[i]));
+            v = dense_step(x, j, &v, qd[i]);
+            vr = dense_step(x, j, &vr, qd_r[i]);
+            w = dense_step(x, j, &w, s[i]);
             let bias = v
-                .cross(&sub.scale(qd_r[i]))
-                .add(&vr.cross(&sub.scale(qd[i])));
-            a = x
-                .motion_to_child(&a)
-                .add(&sub.scale(qdd_r[i]))
-                .add(&bias.scale(0.5));
+                .cross(&dense_sq(j, qd_r[i]))
+                .add(&vr.cross(&dense_sq(j, qd[i])));
+            a = dense_step(x, j, &a, qdd_r[i]).add(&bias.scale(0.5));
             let ya = inertia_columns(&a);
             let yv = inertia_columns(&v);
             let yr = inertia_columns(&vr);
@@ -425,36 +422,21 @@ mod tests {
             }
             data.f[i] = f;
         }
-        for i in (0..model.n()).rev() {
-            let j = &model.joints[i];
-            wwts[i] = project(j.kind, &j.axis, &data.f[i]);
-            if i > 0 {
-                let up = data.rel[i].force_to_parent(&data.f[i]);
-                data.f[i - 1] = data.f[i - 1].add(&up);
-            }
-        }
+        backward(model, data, wwts);
     }
 
     /// The sparse columns give the dense columns' numbers exactly, at random states of the
     /// Panda, the UR5 and the paper's arm, at rest (exact zeros in the motions) and moving.
     #[test]
     fn sparse_columns_give_the_dense_columns_bits() {
-        let mut x: u64 = 11;
-        let mut u = |lo: f64, hi: f64| {
-            x = x
-                .wrapping_mul(6364136223846793005)
-                .wrapping_add(1442695040888963407);
-            lo + (hi - lo) * ((x >> 11) as f64 / (1u64 << 53) as f64)
-        };
+        let mut rng = Lcg::new(11);
         for name in ["panda", "ur5", "paper-arm"] {
             let model = Model::shipped(name, &ModelOptions::default()).unwrap();
             let n = model.n();
             let mut data = Data::new(&model);
             for case in 0..200 {
-                let q: Vec<f64> = (0..n).map(|_| u(-3.0, 3.0)).collect();
-                let mut vs: Vec<Vec<f64>> = (0..4)
-                    .map(|_| (0..n).map(|_| u(-2.0, 2.0)).collect())
-                    .collect();
+                let q = rng.vector(n, -3.0, 3.0);
+                let mut vs: Vec<Vec<f64>> = (0..4).map(|_| rng.vector(n, -2.0, 2.0)).collect();
                 if case % 4 == 0 {
                     vs[0].iter_mut().for_each(|x| *x = 0.0);
                 }

@@ -220,6 +220,7 @@ impl Model {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::multibody::test_support::{backward, dense_sq, dense_step, Lcg};
     use crate::multibody::ModelOptions;
 
     /// [`Model::rnea`]'s forward pass with the dense `S q` (its zero linear part included): the
@@ -232,45 +233,27 @@ mod tests {
         };
         for (i, j) in model.joints.iter().enumerate() {
             let x = &data.rel[i];
-            let s = subspace(j.kind, &j.axis);
-            let sq = s.scale(qd[i]);
-            v = x.motion_to_child(&v).add(&sq);
-            a = x
-                .motion_to_child(&a)
-                .add(&s.scale(qdd[i]))
-                .add(&v.cross(&sq));
+            v = dense_step(x, j, &v, qd[i]);
+            a = dense_step(x, j, &a, qdd[i]).add(&v.cross(&dense_sq(j, qd[i])));
             let inertia = Inertia::from_params(&model.p[10 * i..10 * i + 10]);
             data.f[i] = inertia.apply(&a).add(&v.cross_force(&inertia.apply(&v)));
         }
-        for i in (0..model.n()).rev() {
-            let j = &model.joints[i];
-            tau[i] = project(j.kind, &j.axis, &data.f[i]);
-            if i > 0 {
-                let up = data.rel[i].force_to_parent(&data.f[i]);
-                data.f[i - 1] = data.f[i - 1].add(&up);
-            }
-        }
+        backward(model, data, tau);
     }
 
     /// The revolute joints' `m + S q` and `m x S q` give the dense pass's torques exactly, at
     /// random states of the Panda, the UR5 and the paper's arm, at rest and moving.
     #[test]
     fn revolute_shortcut_gives_the_dense_passs_bits() {
-        let mut x: u64 = 13;
-        let mut u = |lo: f64, hi: f64| {
-            x = x
-                .wrapping_mul(6364136223846793005)
-                .wrapping_add(1442695040888963407);
-            lo + (hi - lo) * ((x >> 11) as f64 / (1u64 << 53) as f64)
-        };
+        let mut rng = Lcg::new(13);
         for name in ["panda", "ur5", "paper-arm"] {
             let model = Model::shipped(name, &ModelOptions::default()).unwrap();
             let n = model.n();
             let mut data = Data::new(&model);
             for case in 0..300 {
-                let q: Vec<f64> = (0..n).map(|_| u(-3.0, 3.0)).collect();
-                let mut qd: Vec<f64> = (0..n).map(|_| u(-2.0, 2.0)).collect();
-                let qdd: Vec<f64> = (0..n).map(|_| u(-5.0, 5.0)).collect();
+                let q = rng.vector(n, -3.0, 3.0);
+                let mut qd = rng.vector(n, -2.0, 2.0);
+                let qdd = rng.vector(n, -5.0, 5.0);
                 if case % 4 == 0 {
                     qd.iter_mut().for_each(|x| *x = 0.0);
                 }
