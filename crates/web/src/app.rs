@@ -57,7 +57,7 @@ pub fn start() {
         let player = Player::new(lab, render, frames);
         let sweeper = Sweeper::new(lab, runner, frames, canvases, sweep_settings);
         let arm_runner = ArmRunner::new(lab, frames);
-        let arm_draw = ArmDraw::install(lab, frames, canvases);
+        let arm_draw = ArmDraw::install(lab, frames, canvases, arm_runner);
         let arm_sweeper = ArmSweeper::new();
         lab.provide();
         frames.provide();

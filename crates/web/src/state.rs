@@ -150,6 +150,9 @@ pub struct ArmShown {
     pub model: impedance_core::multibody::Model,
     /// Its metrics.
     pub metrics: impedance_core::arm::ArmMetrics,
+    /// The exact run of its setup; `false`: the coarser preview while a control moves
+    /// ([`crate::robot::runner::preview_of`]).
+    pub exact: bool,
 }
 
 /// A URDF arm on the page (docs/model.md §18); the planar state above is left as it is.

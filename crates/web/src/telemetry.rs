@@ -293,17 +293,20 @@ pub fn run(runs: u64, t: Timings, exact: bool, live: bool) {
     body_data("runs", &runs.to_string());
 }
 
-/// A URDF arm's run is on screen: `arm.runs` so far, its simulation in the worker (`simMs`),
-/// from its request to its answer (`ms`), whether it is the run of the setup in force
-/// (`current`).
-pub fn arm_run(runs: u64, sim_ms: f64, ms: f64, current: bool) {
+/// A URDF arm's run is answered: `arm.runs` so far, its simulation in the worker (`simMs`),
+/// from its request to its answer (`ms`), whether it is a run of the setup in force
+/// (`current`), and the exact run or its preview (`exact`); `restMs`: per exact run drawn, the
+/// time from the last input it answers (the controls' rest) to it on screen.
+pub fn arm_run(runs: u64, sim_ms: f64, ms: f64, current: bool, exact: bool, rest_ms: &[f64]) {
     #[derive(Serialize)]
     #[serde(rename_all = "camelCase")]
-    struct Arm {
+    struct Arm<'a> {
         runs: u64,
         sim_ms: f64,
         ms: f64,
         current: bool,
+        exact: bool,
+        rest_ms: &'a [f64],
     }
     let Some(o) = contract() else { return };
     set(
@@ -314,8 +317,19 @@ pub fn arm_run(runs: u64, sim_ms: f64, ms: f64, current: bool) {
             sim_ms,
             ms,
             current,
+            exact,
+            rest_ms,
         }),
     );
+}
+
+/// A URDF arm's exact run is drawn: `arm.restMs`, as in [`arm_run`].
+pub fn arm_rest(rest_ms: &[f64]) {
+    let Some(o) = contract() else { return };
+    let arm = get(&o, "arm");
+    if arm.is_object() {
+        set(&arm, "restMs", &js(&rest_ms));
+    }
 }
 
 /// A run (`exact`, or a preview) that answers input is drawn on the canvases on screen, `ms`

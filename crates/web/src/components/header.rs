@@ -6,7 +6,8 @@ use leptos::prelude::*;
 use crate::components::lessons::set_mode;
 use crate::live::use_live;
 use crate::render::{use_render, Reason, Target};
-use crate::state::{use_lab, PageMode};
+use crate::robot::runner::{PREVIEW_DT as ARM_PREVIEW_DT, PREVIEW_DT_CLASSICAL};
+use crate::state::{use_lab, PageMode, PREVIEW_DT};
 
 /// The page's header.
 #[component]
@@ -14,13 +15,31 @@ pub fn Header() -> impl IntoView {
     let lab = use_lab();
     let live = use_live();
     let render = use_render();
-    // What the plots show: nothing yet, a preview or the exact run.
+    // What the plots show: nothing yet, a preview or the exact run (of the URDF arm, when one
+    // is on the page).
     let badge = move || {
-        lab.shown.with(|s| match s {
+        let exact = if lab.arm.on() {
+            lab.arm.shown.with(|s| s.as_ref().map(|s| s.exact))
+        } else {
+            lab.shown.with(|s| s.as_ref().map(|s| s.exact))
+        };
+        match exact {
             None => ("badge preview", "no run"),
-            Some(s) if s.exact => ("badge exact", "exact run"),
-            Some(_) => ("badge preview", "preview"),
-        })
+            Some(true) => ("badge exact", "exact run"),
+            Some(false) => ("badge preview", "preview"),
+        }
+    };
+    let badge_title = move || {
+        let preview = if lab.arm.on() {
+            format!(
+                "{} ms step ({} ms under the classical law)",
+                ARM_PREVIEW_DT * 1e3,
+                PREVIEW_DT_CLASSICAL * 1e3
+            )
+        } else {
+            format!("{} ms step", PREVIEW_DT * 1e3)
+        };
+        format!("What the plots show: the exact run of the parameters in force (the scenario's step), or a quick preview with a {preview} while a slider moves")
     };
     let runs = move || lab.mode.get() == PageMode::Runs;
     // What the page simulates: the paper's two-link arm, or the URDF arm on screen.
@@ -56,7 +75,7 @@ pub fn Header() -> impl IntoView {
                 <p class="lede" id="lede">{lede}</p>
             </div>
             <div class="status" aria-live="polite" hidden=move || !runs()>
-                <span class=move || badge().0 title="What the plots show: the exact run of the parameters in force (the scenario's step), or a quick preview with a 1 ms step while a slider moves">
+                <span class=move || badge().0 title=badge_title>
                     {move || badge().1}
                 </span>
             </div>

@@ -15,6 +15,7 @@ use crate::plot::draw;
 use crate::state::{ArmShown, Lab};
 
 use super::plots::ArmPlot;
+use super::runner::ArmRunner;
 use super::view3d::{Camera, Projection, Scene, P3};
 
 /// What the next frame redraws.
@@ -34,12 +35,15 @@ pub struct ArmDraw {
 impl ArmDraw {
     /// Installs the drawer: a change of the run or the ghost redraws everything, of the camera or
     /// the sample the 3-D view only, in the next frame.
-    pub fn install(lab: Lab, frames: Frames, canvases: Canvases) -> ArmDraw {
+    pub fn install(lab: Lab, frames: Frames, canvases: Canvases, runner: ArmRunner) -> ArmDraw {
         let d = ArmDraw {
             dirty: StoredValue::new(Dirty::default()),
             frames,
         };
-        frames.on(Cause::Arm, move |_| d.frame(lab, canvases));
+        frames.on(Cause::Arm, move |_| {
+            d.frame(lab, canvases);
+            runner.drawn();
+        });
         Effect::new(move |_| {
             lab.arm.shown.track();
             lab.arm.ghost.track();
