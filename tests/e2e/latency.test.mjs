@@ -136,48 +136,94 @@ test('slider-to-redraw latency (figures reported; correctness asserted)', { time
   }
 });
 
-test("the Panda's slider-to-screen latency (figures reported; the answered run asserted)", { timeout: 5 * T_RUN }, async () => {
+test("the Panda's slider-to-screen latency, preview and exact (figures reported; the answered run asserted)", { timeout: 8 * T_RUN }, async () => {
+  // At 1024x768: 10 single inputs (each then left to rest), 30 arrow-key steps 50 ms apart and
+  // two mouse drags of 40 moves 25 ms apart on the gamma slider of panda-free. The page's own
+  // records: `latencies` (a preview on screen, from the earliest input no preview answered
+  // yet), `exactLatencies` (an exact run on screen, from the earliest input it answers) and
+  // `arm.restMs` (an exact run on screen, from the last input it answers: the slider's rest).
   const PARAM = 'controller.gamma';
   const sel = `input[data-arm-param="${PARAM}"]`;
-  const { page, context } = await openPage(browser, '?robot.model=panda&scenario=panda-free');
+  const { page, context } = await openPage(browser, '?robot.model=panda&scenario=panda-free', { viewport: { width: 1024, height: 768 } });
   try {
     const settled = () => page.waitForFunction(() => {
       const l = window.__impedanceLab;
-      return l && l.arm && l.arm.runs > 0 && l.arm.current && l.idle();
+      return l && l.arm && l.arm.runs > 0 && l.arm.current && l.arm.exact && l.idle();
     }, null, { timeout: T_RUN });
-    await settled();
-    await page.locator(sel).scrollIntoViewIfNeeded();
-    const ms = [];
-    const worker = [];
-    for (let i = 0; i < 10; i++) {
-      const v = 20 + 5 * i;
-      // From the input event to the animation frame after the run of the moved value is in:
-      // the arm's canvases are drawn in the frame its answer asks for, before this one.
-      const m = await page.evaluate(([s, x]) => new Promise((resolve) => {
-        const n = window.__impedanceLab.arm.runs;
-        const el = document.querySelector(s);
-        const t0 = performance.now();
-        el.value = String(x);
-        el.dispatchEvent(new Event('input', { bubbles: true }));
-        const tick = () => {
-          const a = window.__impedanceLab.arm;
-          if (a.runs > n && a.current) requestAnimationFrame(() => resolve({ ms: performance.now() - t0, worker: a.ms }));
-          else requestAnimationFrame(tick);
-        };
-        requestAnimationFrame(tick);
-      }), [sel, v]);
+    /** At rest, the exact run of the slider's value is on screen, badged so. */
+    const assertRest = async (when) => {
       await settled();
       const shown = await page.evaluate((p) => window.__impedanceLab.shownParam(p), PARAM);
-      assert.equal(Number(shown), v, `the run on screen is gamma = ${v}: ${shown}`);
-      ms.push(m.ms);
-      worker.push(m.worker);
+      const dt = await page.evaluate(() => window.__impedanceLab.shownParam('sim.dt'));
+      const value = await page.locator(sel).inputValue();
+      assert.ok(sameNumber(shown, value), `${when}: the run on screen has gamma ${shown}, the slider ${value}`);
+      assert.ok(sameNumber(dt, '0.001'), `${when}: the exact run's step on screen: ${dt}`);
+      assert.equal((await text(page, 'header .status .badge')).trim(), 'exact run', `${when}: the badge`);
+      assert.equal(await text(page, '#arm-error'), '', `${when}: no error`);
+    };
+    await settled();
+    const slider = page.locator(sel);
+    await slider.scrollIntoViewIfNeeded();
+    const records = () => page.evaluate(() => ({
+      preview: window.__impedanceLab.latencies.length,
+      exact: window.__impedanceLab.exactLatencies.length,
+      rest: (window.__impedanceLab.arm.restMs || []).length,
+    }));
+    const start = await records();
+    // Single inputs, each left to rest: the first answer and the exact run after it.
+    for (let i = 0; i < 10; i++) {
+      await page.evaluate(([s, x]) => {
+        const el = document.querySelector(s);
+        el.value = String(x);
+        el.dispatchEvent(new Event('input', { bubbles: true }));
+      }, [sel, 20 + 5 * i]);
+      await assertRest(`input ${i}`);
     }
-    assert.equal(ms.length, 10);
-    assert.ok(ms.every((x) => Number.isFinite(x) && x > 0), `every latency is a positive time: ${ms}`);
-    const report = { slider: PARAM, robot: 'panda', toScreen: figures(ms), requestToAnswer: figures(worker), load: loadavg() };
+    const afterSingle = await records();
+    await slider.focus();
+    for (let i = 0; i < 30; i++) {
+      await page.keyboard.press(i < 15 ? 'ArrowRight' : 'ArrowLeft');
+      await pause(50);
+    }
+    await assertRest('after the keys');
+    const box = await slider.boundingBox();
+    assert.ok(box, 'the slider is visible');
+    const y = box.y + box.height / 2;
+    for (const [from, to] of [[0.2, 0.8], [0.8, 0.3]]) {
+      const before = await slider.inputValue();
+      await mouseDrag(page, y, box.x + box.width * from, box.x + box.width * to);
+      assert.ok(!sameNumber(await slider.inputValue(), before), 'the drag moved the slider');
+      await assertRest('after a drag');
+    }
+    const lab = await page.evaluate(() => ({
+      preview: window.__impedanceLab.latencies.slice(),
+      exact: window.__impedanceLab.exactLatencies.slice(),
+      rest: (window.__impedanceLab.arm.restMs || []).slice(),
+      simMs: window.__impedanceLab.arm.simMs,
+    }));
+    const preview = lab.preview.slice(start.preview).map(Number);
+    const exact = lab.exact.slice(start.exact).map(Number);
+    const rest = lab.rest.slice(start.rest).map(Number);
+    // The first answer of each input: a preview's, or the exact run's when no preview came.
+    const all = [...preview, ...exact];
+    assert.ok(all.every((l) => Number.isFinite(l) && l > 0), `every latency is a positive time: ${all}`);
+    assert.ok(exact.length >= 13, `an exact run answered each single input and each burst: ${exact.length}`);
+    assert.equal(rest.length, exact.length, 'each exact run drawn has its time from rest');
+    const report = {
+      slider: PARAM,
+      robot: 'panda',
+      viewport: '1024x768',
+      preview: figures(preview),
+      exact: figures(exact),
+      restToExact: figures(rest),
+      single: { preview: afterSingle.preview - start.preview, exact: afterSingle.exact - start.exact },
+      lastSimMs: lab.simMs,
+      load: loadavg(),
+    };
     writeFileSync(path.join(OUT_DIR, 'latency-panda.json'), JSON.stringify(report, null, 2) + '\n');
     const f = (x) => (x == null ? 'n/a' : `${x.toFixed(1)} ms`);
-    console.log(`# Panda latency (report only): slider to screen p50 ${f(report.toScreen.p50)}, p95 ${f(report.toScreen.p95)}, max ${f(report.toScreen.max)}; request to answer p50 ${f(report.requestToAnswer.p50)}, p95 ${f(report.requestToAnswer.p95)}; load ${report.load.map((x) => x.toFixed(2)).join(' ')}`);
+    const line = (name, r) => `${name} ${r.count} (p50 ${f(r.p50)}, p95 ${f(r.p95)}, max ${f(r.max)})`;
+    console.log(`# Panda latency (report only): ${line('preview', report.preview)}; ${line('exact', report.exact)}; ${line('rest to exact', report.restToExact)}; load ${report.load.map((x) => x.toFixed(2)).join(' ')}`);
   } finally {
     await context.close();
   }
