@@ -505,12 +505,16 @@ test('the classical law on the Panda: picked on the page, in the URL, its terms 
     const kinds = await page.$$eval('#arm-controller-kind option', (o) => o.map((x) => x.value));
     assert.deepEqual(kinds, ['robust', 'adaptive', 'classical'], 'the planar page\'s three laws');
     assert.equal(await page.inputValue('#arm-controller-kind'), 'robust');
+    assert.match(await page.locator('#lede').textContent(), /robust impedance controller \(47\)/, 'the header names (47)');
     assert.ok(await page.locator('input[data-arm-param="controller.gamma"]').isVisible(), '(47)\'s gains under (47)');
     const termsBefore = await page.evaluate(() => document.querySelector('canvas[data-arm-plot="terms"]').toDataURL());
     const n = await armRuns(page);
     await page.selectOption('#arm-controller-kind', 'classical');
     await armSettled(page, n);
     assert.equal(await page.evaluate(() => window.__impedanceLab.shownParam('controller.kind')), 'classical');
+    const lede = await page.locator('#lede').textContent();
+    assert.match(lede, /classical impedance controller \(§19\)/, 'the header names the law in force');
+    assert.doesNotMatch(lede, /\(47\)|\(57\)/, 'and not the laws not in force');
     await page.waitForFunction(() => location.search.includes('controller.kind=classical'), null, { timeout: T_RUN });
     assert.match(page.url(), /robot\.model=panda&scenario=panda-free&controller\.kind=classical/);
     // The law's own controls: no gains of (47), the null-space damping of §19.

@@ -1,6 +1,7 @@
 //! The header: the title, the mode tabs, one line on what the page is, and whether the plots
 //! show a preview or the exact run (in the 5-second runs' mode).
 
+use impedance_core::params::ControllerKind;
 use leptos::prelude::*;
 
 use crate::components::lessons::set_mode;
@@ -43,14 +44,23 @@ pub fn Header() -> impl IntoView {
     };
     let runs = move || lab.mode.get() == PageMode::Runs;
     // What the page simulates: the paper's two-link arm, or the URDF arm on screen.
+    // A URDF arm runs one law at a time: the lede names the one in force.
     let lede = move || {
         let arm = lab.arm.setup.with(|s| {
-            s.as_ref()
-                .map(|s| format!("The URDF arm {}", s.params.robot.model))
+            s.as_ref().map(|s| {
+                let law = match s.params.controller.kind {
+                    ControllerKind::Robust => "the robust impedance controller (47)",
+                    ControllerKind::Adaptive => "the adaptive robust impedance controller (57)",
+                    ControllerKind::Classical => "the classical impedance controller (§19)",
+                };
+                format!("The URDF arm {} under {law}", s.params.robot.model)
+            })
         });
         format!(
-            "{} under the robust (47) and adaptive robust (57) impedance controllers: move a slider and the plots follow.",
-            arm.as_deref().unwrap_or("A two-link arm")
+            "{}: move a slider and the plots follow.",
+            arm.as_deref().unwrap_or(
+                "A two-link arm under the robust (47) and adaptive robust (57) impedance controllers"
+            )
         )
     };
     view! {
