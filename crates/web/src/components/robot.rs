@@ -611,7 +611,8 @@ pub fn ArmControls() -> impl IntoView {
                     {move || scenarios().iter().map(|&n| view! { <option value=n>{format!("{n}: {}", scenario_text(n))}</option> }).collect_view()}
                 </select>
             </div>
-            <div class="row">
+            // Stacked, the label above: beside an 8.5rem label the law's name was cut at 1024x768.
+            <div class="row stacked">
                 <label for="arm-controller-kind">"Controller"</label>
                 <select id="arm-controller-kind" data-arm-choice="controller.kind" prop:value=kind
                     on:change=move |ev| apply(lab, runner, "controller.kind", serde_json::Value::String(event_target_value(&ev)))>
