@@ -677,13 +677,19 @@ fn sweep_paths() -> Vec<(String, String)> {
     out
 }
 
-/// A CSV cell as the table shows it: a number to 6 significant digits, anything else as it is
-/// (the CSV keeps every digit).
+/// A CSV cell as the table shows it: a number to 6 significant digits without trailing zeros
+/// (as the page's other numbers, [`impedance_plot::axis::short`], print `0.5`, not `0.500000`),
+/// anything else as it is (the CSV keeps every digit).
 fn short(cell: &str) -> String {
     match cell.parse::<f64>() {
         Ok(v) if v.is_finite() && v != 0.0 => {
             let digits = (5 - libm::floor(libm::log10(v.abs())) as i32).clamp(0, 12) as usize;
-            format!("{v:.digits$}")
+            let s = format!("{v:.digits$}");
+            if s.contains('.') {
+                s.trim_end_matches('0').trim_end_matches('.').to_string()
+            } else {
+                s
+            }
         }
         _ => cell.to_string(),
     }
@@ -1073,6 +1079,9 @@ mod tests {
         assert_eq!(short("0.6002080034899648"), "0.600208");
         assert_eq!(short("1234.5678"), "1234.57");
         assert_eq!(short("0"), "0");
+        assert_eq!(short("0.5"), "0.5", "no trailing zeros");
+        assert_eq!(short("250"), "250");
+        assert_eq!(short("2.000001"), "2");
         assert_eq!(short(""), "");
         assert_eq!(short("failed"), "failed");
     }
