@@ -229,10 +229,9 @@ impl ArmPlot {
                 c.lines
                     .push(line("|e_o| = |sin θ k|", palette::MEASURED, &n, false));
                 if let Some(m) = model {
-                    let turn = turn_mrad(run, m);
-                    let turn = &turn[rows.start.min(turn.len())..rows.end.min(turn.len())];
+                    let turn = turn_mrad(run, m, rows.clone());
                     c.lines
-                        .push(line("turn from R_d", palette::SECOND, turn, true));
+                        .push(line("turn from R_d", palette::SECOND, &turn, true));
                 }
             }
             ArmPlot::Force => {
@@ -353,8 +352,10 @@ impl ArmPlot {
 /// with `E = R_d R^T` (the measure of `e_o`, docs/model.md §18.6), `R_d` the tool's rotation at
 /// the first sample (the start's, held). `e_o` is the error from the modified target `R̃_d`,
 /// which (47) keeps small while the rotational filter lets the target yield to a torque: this is
-/// where `impedance.rot_*` shows (at rest `T / K_o`). Empty when a sample's `q` is missing.
-pub fn turn_mrad(run: &ArmRun, model: &Model) -> Vec<f64> {
+/// where `impedance.rot_*` shows (at rest `T / K_o`). Over the samples `rows` only (the
+/// chart's window: the forward kinematics of row 0 and of those rows, not of the whole run).
+/// Empty when a sample's `q` is missing.
+pub fn turn_mrad(run: &ArmRun, model: &Model, rows: std::ops::Range<usize>) -> Vec<f64> {
     let cols: Vec<usize> = (1..=run.n)
         .filter_map(|j| run.col(&format!("q{j}")))
         .collect();
@@ -363,18 +364,22 @@ pub fn turn_mrad(run: &ArmRun, model: &Model) -> Vec<f64> {
     }
     let mut data = Data::new(model);
     let mut q = vec![0.0; run.n];
-    let mut r_d = None;
-    let mut out = Vec::with_capacity(run.len());
-    for i in 0..run.len() {
+    let mut rotation = |i: usize| {
         let row = run.row(i);
         for (slot, &c) in q.iter_mut().zip(&cols) {
             *slot = row[c];
         }
-        if model.forward(&mut data, &q).is_err() {
+        model.forward(&mut data, &q).ok().map(|()| data.tool.e)
+    };
+    let Some(r_d) = rotation(0) else {
+        return Vec::new();
+    };
+    let rows = rows.start.min(run.len())..rows.end.min(run.len());
+    let mut out = Vec::with_capacity(rows.len());
+    for i in rows {
+        let Some(r) = rotation(i) else {
             return Vec::new();
-        }
-        let r = data.tool.e;
-        let r_d = *r_d.get_or_insert(r);
+        };
         out.push(vee_skew(&(r_d * r.transpose())).norm() * 1e3);
     }
     out
@@ -492,9 +497,12 @@ mod tests {
             p.impedance.rot_damping = [2.0 * (0.1f64 * k).sqrt() * 3.0; 3];
             let lp = crate::robot::loop_of(&p, None).unwrap();
             let run = simulate_arm(&p, None).unwrap();
-            let turn = turn_mrad(&run, lp.model());
+            let turn = turn_mrad(&run, lp.model(), 0..run.len());
             assert_eq!(turn.len(), run.len());
             assert_eq!(turn[0], 0.0);
+            // A window is the whole run's values there, from the same R_d (row 0's).
+            let n = run.len();
+            assert_eq!(turn_mrad(&run, lp.model(), n / 2..n), turn[n / 2..]);
             let c = ArmPlot::Orientation.chart_with(&run, lp.model(), None, 100);
             assert_eq!(c.lines.len(), 2);
             *turn.last().unwrap()
