@@ -961,13 +961,22 @@ fn ViewCard() -> impl IntoView {
     }
 }
 
-/// One plot's card.
+/// One plot's card. |S_q|, V and eta belong to (47) and (57): under the classical law
+/// (docs/model.md §19) the card says so in place of a flat line (its hidden canvas is not drawn).
 #[component]
 fn ArmPlotCard(kind: ArmPlot) -> impl IntoView {
+    let lab = use_lab();
     let canvas = use_canvases().node_ref(CanvasId::ArmPlot(kind));
+    let unused = move || {
+        matches!(kind, ArmPlot::Lyapunov | ArmPlot::Eta)
+            && lab.arm.setup.with(|s| s.as_ref().is_some_and(classical))
+    };
     view! {
         <section class="card plot-card arm-plot-card" data-card=format!("arm-{}", kind.name())>
-            <canvas data-arm-plot=kind.name() node_ref=canvas aria-label=format!("plot: {}", kind.title())></canvas>
+            <canvas data-arm-plot=kind.name() node_ref=canvas aria-label=format!("plot: {}", kind.title()) hidden=unused></canvas>
+            <p class="hint arm-plot-unused" data-arm-plot-unused=kind.name() hidden=move || !unused()>
+                {format!("{}: not used by the classical law (§19), which has no S_q, V or η; pick robust (47) or adaptive (57) to see it.", kind.title())}
+            </p>
         </section>
     }
 }
