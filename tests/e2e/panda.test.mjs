@@ -521,6 +521,8 @@ test('the classical law on the Panda: picked on the page, in the URL, its terms 
     assert.ok(await page.locator('input[data-arm-param="controller.gamma"]').isHidden(), 'γ does not act under §19');
     assert.ok(await page.locator('input[data-arm-param="controller.null_damping"]').isVisible(), 'd_null is offered');
     assert.match(await page.locator('#arm-controls').textContent(), /N m\/rad/, 'k_null in N m/rad under §19');
+    // Its rotational damping stops where the 1 ms step keeps the wrist from chattering.
+    assert.equal(await page.$eval('input[data-arm-param="impedance.rot_damping"]', (e) => e.max), '15');
     // |S_q|, V and eta belong to (47)/(57): a note in place of a flat line.
     for (const name of ['lyapunov', 'eta']) {
       assert.ok(await page.locator(`canvas[data-arm-plot="${name}"]`).isHidden(), `${name}: no flat line under §19`);

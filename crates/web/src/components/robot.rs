@@ -334,6 +334,14 @@ const KINDS: [(&str, &str); 3] = [
     ("classical", "classical (§19), no filter"),
 ];
 
+/// The rotational damping slider's end under the classical law (docs/model.md §19), N m s/rad.
+/// That law applies `J^T Bd_o J qd` straight to the joints, and the Panda's last joint has a
+/// small inertia: with RK4 at the presets' 1 ms step its torque chatters from 19 N m s/rad on
+/// (panda-free: tau7 peaks at 3.7 N m where the 0.5 ms run's stays at 0.01, and the tool's
+/// orientation differs by 13 mrad; 18 matches the 0.5 ms run). The bound scales with 1/dt;
+/// 15 keeps a margin. The robust and adaptive laws act through the filter and keep 60.
+const CLASSICAL_ROT_DAMPING_MAX: f64 = 15.0;
+
 /// Whether the setup runs the classical law (docs/model.md §19).
 fn classical(s: &ArmSetup) -> bool {
     s.params.controller.kind == ControllerKind::Classical
@@ -548,10 +556,18 @@ fn ArmSliderRow(sl: &'static ArmSlider, #[prop(optional)] axis: Option<usize>) -
             .with(|s| s.as_ref().is_some_and(|s| offered(sl.when, s, n)))
     };
     let id = format!("arm-{}", path.replace(['.', '[', ']'], "-"));
+    let max = move || {
+        let rot_damping = sl.path == "impedance.rot_damping";
+        if rot_damping && lab.arm.setup.with(|s| s.as_ref().is_some_and(classical)) {
+            CLASSICAL_ROT_DAMPING_MAX
+        } else {
+            sl.max
+        }
+    };
     view! {
         <div class="row slider" hidden=hidden>
             <label for=id.clone()>{label}</label>
-            <input type="range" id=id data-arm-param=path min=sl.min max=sl.max step=sl.step
+            <input type="range" id=id data-arm-param=path min=sl.min prop:max=max step=sl.step
                 prop:value=move || value().to_string() on:input=set/>
             <output>{move || format!("{} {}", impedance_plot::axis::short(value2()), unit())}</output>
         </div>
@@ -620,7 +636,8 @@ pub fn ArmControls() -> impl IntoView {
                 </select>
             </div>
             <p class="hint" id="arm-classical-note" hidden=move || !lab.arm.setup.with(|s| s.as_ref().is_some_and(classical))>
-                "Classical (§19): no filter, so Md and the gains of (47) do not act; the arm shows its own mass."
+                "Classical (§19): no filter, so Md and the gains of (47) do not act; the arm shows its own mass. "
+                {format!("Its rotational damping stops at {CLASSICAL_ROT_DAMPING_MAX} N m s/rad: the law puts it straight on the wrist's small inertia, which chatters above about 18 at the 1 ms step.")}
             </p>
             {SLIDERS[..AXES].iter().map(|sl| {
                 let hidden = move || {
