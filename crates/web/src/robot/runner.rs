@@ -491,7 +491,7 @@ impl ArmRunner {
                 if index != usize::MAX {
                     let t = self.lab.arm.shown.with_untracked(|s| {
                         s.as_ref()
-                            .filter(|s| s.run.len() > 0)
+                            .filter(|s| !s.run.is_empty())
                             .map(|s| s.run.row(index.min(s.run.len() - 1))[0])
                     });
                     if let Some(t) = t {
