@@ -334,6 +334,14 @@ const KINDS: [(&str, &str); 3] = [
     ("classical", "classical (§19), no filter"),
 ];
 
+/// The rotational damping slider's end under the classical law (docs/model.md §19), N m s/rad.
+/// That law applies `J^T Bd_o J qd` straight to the joints, and the Panda's last joint has a
+/// small inertia: with RK4 at the presets' 1 ms step its torque chatters from 19 N m s/rad on
+/// (panda-free: tau7 peaks at 3.7 N m where the 0.5 ms run's stays at 0.01, and the tool's
+/// orientation differs by 13 mrad; 18 matches the 0.5 ms run). The bound scales with 1/dt;
+/// 15 keeps a margin. The robust and adaptive laws act through the filter and keep 60.
+const CLASSICAL_ROT_DAMPING_MAX: f64 = 15.0;
+
 /// Whether the setup runs the classical law (docs/model.md §19).
 fn classical(s: &ArmSetup) -> bool {
     s.params.controller.kind == ControllerKind::Classical
@@ -548,10 +556,18 @@ fn ArmSliderRow(sl: &'static ArmSlider, #[prop(optional)] axis: Option<usize>) -
             .with(|s| s.as_ref().is_some_and(|s| offered(sl.when, s, n)))
     };
     let id = format!("arm-{}", path.replace(['.', '[', ']'], "-"));
+    let max = move || {
+        let rot_damping = sl.path == "impedance.rot_damping";
+        if rot_damping && lab.arm.setup.with(|s| s.as_ref().is_some_and(classical)) {
+            CLASSICAL_ROT_DAMPING_MAX
+        } else {
+            sl.max
+        }
+    };
     view! {
         <div class="row slider" hidden=hidden>
             <label for=id.clone()>{label}</label>
-            <input type="range" id=id data-arm-param=path min=sl.min max=sl.max step=sl.step
+            <input type="range" id=id data-arm-param=path min=sl.min prop:max=max step=sl.step
                 prop:value=move || value().to_string() on:input=set/>
             <output>{move || format!("{} {}", impedance_plot::axis::short(value2()), unit())}</output>
         </div>
@@ -611,7 +627,8 @@ pub fn ArmControls() -> impl IntoView {
                     {move || scenarios().iter().map(|&n| view! { <option value=n>{format!("{n}: {}", scenario_text(n))}</option> }).collect_view()}
                 </select>
             </div>
-            <div class="row">
+            // Stacked, the label above: beside an 8.5rem label the law's name was cut at 1024x768.
+            <div class="row stacked">
                 <label for="arm-controller-kind">"Controller"</label>
                 <select id="arm-controller-kind" data-arm-choice="controller.kind" prop:value=kind
                     on:change=move |ev| apply(lab, runner, "controller.kind", serde_json::Value::String(event_target_value(&ev)))>
@@ -619,7 +636,8 @@ pub fn ArmControls() -> impl IntoView {
                 </select>
             </div>
             <p class="hint" id="arm-classical-note" hidden=move || !lab.arm.setup.with(|s| s.as_ref().is_some_and(classical))>
-                "Classical (§19): no filter, so Md and the gains of (47) do not act; the arm shows its own mass."
+                "Classical (§19): no filter, so Md and the gains of (47) do not act; the arm shows its own mass. "
+                {format!("Its rotational damping stops at {CLASSICAL_ROT_DAMPING_MAX} N m s/rad: the law puts it straight on the wrist's small inertia, which chatters above about 18 at the 1 ms step.")}
             </p>
             {SLIDERS[..AXES].iter().map(|sl| {
                 let hidden = move || {
@@ -676,13 +694,19 @@ fn sweep_paths() -> Vec<(String, String)> {
     out
 }
 
-/// A CSV cell as the table shows it: a number to 6 significant digits, anything else as it is
-/// (the CSV keeps every digit).
+/// A CSV cell as the table shows it: a number to 6 significant digits without trailing zeros
+/// (as the page's other numbers, [`impedance_plot::axis::short`], print `0.5`, not `0.500000`),
+/// anything else as it is (the CSV keeps every digit).
 fn short(cell: &str) -> String {
     match cell.parse::<f64>() {
         Ok(v) if v.is_finite() && v != 0.0 => {
             let digits = (5 - libm::floor(libm::log10(v.abs())) as i32).clamp(0, 12) as usize;
-            format!("{v:.digits$}")
+            let s = format!("{v:.digits$}");
+            if s.contains('.') {
+                s.trim_end_matches('0').trim_end_matches('.').to_string()
+            } else {
+                s
+            }
         }
         _ => cell.to_string(),
     }
@@ -954,13 +978,22 @@ fn ViewCard() -> impl IntoView {
     }
 }
 
-/// One plot's card.
+/// One plot's card. |S_q|, V and eta belong to (47) and (57): under the classical law
+/// (docs/model.md §19) the card says so in place of a flat line (its hidden canvas is not drawn).
 #[component]
 fn ArmPlotCard(kind: ArmPlot) -> impl IntoView {
+    let lab = use_lab();
     let canvas = use_canvases().node_ref(CanvasId::ArmPlot(kind));
+    let unused = move || {
+        matches!(kind, ArmPlot::Lyapunov | ArmPlot::Eta)
+            && lab.arm.setup.with(|s| s.as_ref().is_some_and(classical))
+    };
     view! {
         <section class="card plot-card arm-plot-card" data-card=format!("arm-{}", kind.name())>
-            <canvas data-arm-plot=kind.name() node_ref=canvas aria-label=format!("plot: {}", kind.title())></canvas>
+            <canvas data-arm-plot=kind.name() node_ref=canvas aria-label=format!("plot: {}", kind.title()) hidden=unused></canvas>
+            <p class="hint arm-plot-unused" data-arm-plot-unused=kind.name() hidden=move || !unused()>
+                {format!("{}: not used by the classical law (§19), which has no S_q, V or η; pick robust (47) or adaptive (57) to see it.", kind.title())}
+            </p>
         </section>
     }
 }
@@ -1072,6 +1105,9 @@ mod tests {
         assert_eq!(short("0.6002080034899648"), "0.600208");
         assert_eq!(short("1234.5678"), "1234.57");
         assert_eq!(short("0"), "0");
+        assert_eq!(short("0.5"), "0.5", "no trailing zeros");
+        assert_eq!(short("250"), "250");
+        assert_eq!(short("2.000001"), "2");
         assert_eq!(short(""), "");
         assert_eq!(short("failed"), "failed");
     }
