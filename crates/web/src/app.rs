@@ -68,6 +68,7 @@ pub fn start() {
         player.provide();
         sweeper.provide();
         arm_runner.provide();
+        crate::components::lessons::set_arm_runner(arm_runner);
         provide_context(arm_draw);
         arm_sweeper.provide();
         lab.present.set(page.present);

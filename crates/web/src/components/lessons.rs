@@ -10,6 +10,7 @@ use crate::lessons;
 use crate::lessons::score::{self, Scores};
 use crate::live::{use_live, Live};
 use crate::plot::PlotKind;
+use crate::robot::runner::ArmRunner;
 use crate::runner::{use_runner, Runner};
 use crate::state::{use_lab, Lab, LessonAt, PageMode};
 use crate::telemetry;
@@ -49,6 +50,43 @@ fn publish(lab: Lab) {
             .map(|(k, v)| (k.as_str(), impedance_core::params::path::value_text(v)))
             .collect(),
     }));
+}
+
+thread_local! {
+    /// The URDF arm's runner, for the steps that run one (set once by the app).
+    static ARM_RUNNER: std::cell::Cell<Option<ArmRunner>> = const { std::cell::Cell::new(None) };
+}
+
+/// Gives the lessons the URDF arm's runner (the app calls it once).
+pub fn set_arm_runner(r: ArmRunner) {
+    ARM_RUNNER.with(|a| a.set(Some(r)));
+}
+
+/// Puts a step's setup on the page: the planar arm's parameters (the URDF arm, if one is on,
+/// goes: the page shows the planar arm), or a URDF arm's setup (the page switches to it, its
+/// 3-D view and plots).
+fn apply(lab: Lab, runner: Runner, setup: lessons::Setup) {
+    let arm = ARM_RUNNER.with(std::cell::Cell::get);
+    match setup {
+        lessons::Setup::Planar(p) => {
+            if lab.arm.setup.with_untracked(Option::is_some) {
+                if let Some(a) = arm {
+                    a.set(None);
+                }
+            }
+            runner.edit(p, now_ms(), true);
+        }
+        lessons::Setup::Arm(s) => match arm {
+            Some(a) => {
+                if lab.arm.setup.with_untracked(Option::is_none) {
+                    lab.arm.camera.set(Default::default());
+                }
+                lab.arm.error.set(None);
+                a.set(Some(s));
+            }
+            None => lab.say("Lesson setup: the page has no URDF arm".into()),
+        },
+    }
 }
 
 /// Switches the mode (the hands-on loop starts with its mode).
@@ -92,7 +130,7 @@ pub fn open(lab: Lab, runner: Runner, live: Live, lesson: usize, step: usize, se
         }
     }
     match s.params() {
-        Ok(p) => runner.edit(p, now_ms(), true),
+        Ok(setup) => apply(lab, runner, setup),
         Err(e) => lab.say(format!("Lesson setup: {e}")),
     }
     if s.mode == PageMode::HandsOn {
@@ -193,7 +231,7 @@ pub fn pick(lab: Lab, runner: Runner, live: Live, choice: usize) {
     }
     if !s.question.reveal.is_empty() {
         match s.revealed() {
-            Ok(p) => runner.edit(p, now_ms(), true),
+            Ok(setup) => apply(lab, runner, setup),
             Err(e) => lab.say(format!("Lesson reveal: {e}")),
         }
     }

@@ -8,11 +8,14 @@
 
 use std::cell::{OnceCell, RefCell};
 
+use impedance_core::arm::{simulate_arm, ArmError, ArmMetrics, ArmRun};
 use impedance_core::record::Column;
 use impedance_core::{simulate, Metrics, Params, Run, SimError};
 use serde::Deserialize;
 use serde_json::Value;
 
+use super::arm::{self, ArmColumn};
+use super::Setup;
 use crate::errors::describe;
 use crate::handson::{Driver, Hand, Hold, HAND_DAMPING, HAND_STIFFNESS};
 
@@ -115,6 +118,18 @@ pub enum Expr {
         /// To, s.
         to: Option<f64>,
     },
+    /// A statistic of a URDF arm's column, or of one derived from its columns
+    /// ([`ArmColumn`]), over `[from, to]` s.
+    ArmStat {
+        /// Which statistic.
+        stat: Stat,
+        /// The column.
+        column: ArmColumn,
+        /// From, s.
+        from: f64,
+        /// To, s.
+        to: Option<f64>,
+    },
     /// The hands-on pull's displacement, mm, for an anchor this far to the right, m.
     Pull(f64),
     /// The sampled loop's predicted spectral radius.
@@ -205,8 +220,13 @@ impl Expr {
         if args.is_empty() || args.len() > 3 {
             return Err(format!("{head}(column[, from[, to]])"));
         }
-        let column =
-            Column::from_name(args[0]).ok_or_else(|| format!("no column `{}`", args[0]))?;
+        // A planar column (a URDF arm's run reads it by its name), else an arm's.
+        let column = match Column::from_name(args[0]) {
+            Some(c) => Ok(c),
+            None => {
+                Err(ArmColumn::parse(args[0]).ok_or_else(|| format!("no column `{}`", args[0]))?)
+            }
+        };
         let from = args.get(1).map_or(Ok(0.0), |a| num(a))?;
         let to = args.get(2).map(|a| num(a)).transpose()?;
         if from < 0.0 || to.is_some_and(|t| t <= from) {
@@ -215,11 +235,19 @@ impl Expr {
                 to.map_or("end".into(), |t| t.to_string())
             ));
         }
-        Ok(Expr::Stat {
-            stat,
-            column,
-            from,
-            to,
+        Ok(match column {
+            Ok(column) => Expr::Stat {
+                stat,
+                column,
+                from,
+                to,
+            },
+            Err(column) => Expr::ArmStat {
+                stat,
+                column,
+                from,
+                to,
+            },
         })
     }
 }
@@ -309,26 +337,49 @@ pub struct Judged {
 const NULLABLE: &[&str] = &[
     "settle_time_s[0]",
     "settle_time_s[1]",
+    "settle_time_s[2]",
     "force_steady_analytic_n",
+    "force_desired_n",
+    "joint_limit_margin_rad",
     "apparent_impedance[0]",
     "apparent_impedance[1]",
+    "apparent_impedance[2]",
 ];
 
-/// A run of a lesson, simulated when a check first asks for it: its parameters, the run and
-/// its metrics (or its error), and the hands-on pulls measured on it.
+/// A URDF arm's metric that may be null besides [`NULLABLE`]: a joint without a torque limit.
+fn nullable(at: &str) -> bool {
+    NULLABLE.contains(&at) || at.starts_with("torque_limit_nm[")
+}
+
+/// A run of a lesson, simulated when a check first asks for it: its parameters (the planar
+/// arm's or a URDF arm's), the run and its metrics (or its error), and the hands-on pulls
+/// measured on it.
 pub struct Outcome {
-    params: Params,
+    setup: Setup,
     run: OnceCell<Result<(Run, Metrics), SimError>>,
+    arm: OnceCell<Result<(ArmRun, ArmMetrics), ArmError>>,
     metrics_json: OnceCell<Value>,
     pulls: RefCell<Vec<(f64, Measured)>>,
+}
+
+/// A run's failure: its text and its time, s, when it has one.
+struct Failure {
+    text: String,
+    t: Option<f64>,
 }
 
 impl Outcome {
     /// The run of `params`, not simulated yet.
     pub fn new(params: Params) -> Outcome {
+        Outcome::of(Setup::Planar(params))
+    }
+
+    /// The run of a step's setup (the planar arm or a URDF arm), not simulated yet.
+    pub fn of(setup: Setup) -> Outcome {
         Outcome {
-            params,
+            setup,
             run: OnceCell::new(),
+            arm: OnceCell::new(),
             metrics_json: OnceCell::new(),
             pulls: RefCell::new(Vec::new()),
         }
@@ -342,30 +393,96 @@ impl Outcome {
         o
     }
 
-    /// Its parameters.
-    pub fn params(&self) -> &Params {
-        &self.params
+    /// The planar arm's parameters (`None` for a URDF arm's run).
+    pub fn params(&self) -> Option<&Params> {
+        match &self.setup {
+            Setup::Planar(p) => Some(p),
+            Setup::Arm(_) => None,
+        }
     }
 
-    /// The run and its metrics, or its error (simulated on the first call).
+    /// Its parameters as a JSON tree (the planar arm's or the URDF arm's).
+    pub fn params_tree(&self) -> Value {
+        match &self.setup {
+            Setup::Planar(p) => serde_json::to_value(p),
+            Setup::Arm(a) => serde_json::to_value(&a.params),
+        }
+        .unwrap_or(Value::Null)
+    }
+
+    /// The run and its metrics, or its error (simulated on the first call). A URDF arm's run
+    /// has none: see [`Outcome::arm_result`].
     pub fn result(&self) -> &Result<(Run, Metrics), SimError> {
-        self.run.get_or_init(|| {
-            simulate(&self.params).map(|r| {
+        self.run.get_or_init(|| match &self.setup {
+            Setup::Planar(p) => simulate(p).map(|r| {
                 let m = Metrics::of(&r);
                 (r, m)
+            }),
+            Setup::Arm(_) => Err(SimError::Params(impedance_core::ParamError::WrongType {
+                path: "robot.model".into(),
+                message: "a URDF arm's run is not a planar run".into(),
+            })),
+        })
+    }
+
+    /// A URDF arm's run and its metrics, or its error (simulated on the first call); `None` for
+    /// the planar arm.
+    pub fn arm_result(&self) -> Option<&Result<(ArmRun, ArmMetrics), ArmError>> {
+        let Setup::Arm(a) = &self.setup else {
+            return None;
+        };
+        Some(self.arm.get_or_init(|| {
+            simulate_arm(
+                &a.params,
+                crate::robot::runner::file_of(a).map(|f| impedance_core::arm::UrdfSource {
+                    name: &f.name,
+                    text: &f.text,
+                }),
+            )
+            .map(|r| {
+                let m = r.metrics();
+                (r, m)
             })
+        }))
+    }
+
+    /// The run's failure, `None` when it ran to the end.
+    fn failure(&self) -> Option<Failure> {
+        if let Some(r) = self.arm_result() {
+            let e = r.as_ref().err()?;
+            let t = match e {
+                ArmError::Singular { t, .. }
+                | ArmError::Controller { t, .. }
+                | ArmError::Diverged { t, .. } => Some(*t),
+                _ => None,
+            };
+            return Some(Failure {
+                text: e.to_string(),
+                t,
+            });
+        }
+        let e = self.result().as_ref().err()?;
+        Some(Failure {
+            text: describe(e),
+            t: failure_time(e),
         })
     }
 
     /// The value of `e` on this run; `Err` when the check cannot be measured (see the module).
     pub fn value(&self, e: &Expr) -> Result<Measured, String> {
+        if let Some(arm) = self.arm_result() {
+            return finite(self.arm_value(arm, e)?);
+        }
+        let Setup::Planar(params) = &self.setup else {
+            return Err("no planar run".into());
+        };
         let measured = match e {
             Expr::Pull(dx) => self.pull(*dx),
-            Expr::Radius => match impedance_core::sampling::predicted_radius(&self.params) {
+            Expr::Radius => match impedance_core::sampling::predicted_radius(params) {
                 Some(r) => Measured::Number(r),
                 None => Measured::Absent("no sampled loop to predict".into()),
             },
-            Expr::Model(m) => match m.of(&self.params) {
+            Expr::Model(m) => match m.of(params) {
                 Some(v) => Measured::Number(v),
                 None => Measured::Absent("the setup has no such value".into()),
             },
@@ -391,12 +508,10 @@ impl Outcome {
                     }
                 }
             },
-            Expr::Fails => match self.result() {
-                Err(e) => match failure_time(e) {
-                    Some(t) => Measured::Number(t),
-                    None => Measured::Absent(describe(e)),
-                },
-                Ok(_) => Measured::Absent("the run does not fail".into()),
+            Expr::Fails => match self.failure() {
+                Some(Failure { t: Some(t), .. }) => Measured::Number(t),
+                Some(f) => Measured::Absent(f.text),
+                None => Measured::Absent("the run does not fail".into()),
             },
             Expr::Metric(path) => match self.result() {
                 Err(e) => Measured::Absent(describe(e)),
@@ -411,28 +526,74 @@ impl Outcome {
                 Err(e) => Measured::Absent(describe(e)),
                 Ok((r, _)) => Measured::Number(stat_of(r, *stat, *column, *from, *to)?),
             },
+            Expr::ArmStat { column, .. } => {
+                return Err(format!(
+                    "`{}` is a URDF arm's column: this run is the planar arm's",
+                    column.name()
+                ))
+            }
         };
-        match measured {
-            Measured::Number(v) if !v.is_finite() => Err(format!("the value is {v}")),
-            m => Ok(m),
-        }
+        finite(measured)
+    }
+
+    /// The value of `e` on a URDF arm's run (docs/model.md §18): its metrics and its columns;
+    /// the planar arm's models, pulls and step responses are errors here.
+    fn arm_value(
+        &self,
+        arm: &Result<(ArmRun, ArmMetrics), ArmError>,
+        e: &Expr,
+    ) -> Result<Measured, String> {
+        let run = match (e, arm) {
+            (Expr::Fails, _) => {
+                return Ok(match self.failure() {
+                    Some(Failure { t: Some(t), .. }) => Measured::Number(t),
+                    Some(f) => Measured::Absent(f.text),
+                    None => Measured::Absent("the run does not fail".into()),
+                })
+            }
+            (Expr::Pull(_) | Expr::Radius | Expr::Model(_) | Expr::Step { .. }, _) => {
+                return Err(format!(
+                    "{e:?} is measured on the planar arm only, not on a URDF arm's run"
+                ))
+            }
+            (_, Err(err)) => return Ok(Measured::Absent(err.to_string())),
+            (_, Ok(r)) => r,
+        };
+        let (r, m) = run;
+        Ok(match e {
+            Expr::Metric(path) => {
+                let tree = self
+                    .metrics_json
+                    .get_or_init(|| serde_json::to_value(m).unwrap_or(Value::Null));
+                metric_at(tree, path)?
+            }
+            Expr::Stat {
+                stat,
+                column,
+                from,
+                to,
+            } => Measured::Number(arm::stat_of(
+                r,
+                *stat,
+                &ArmColumn::Col(column.name().to_string()),
+                *from,
+                *to,
+            )?),
+            Expr::ArmStat {
+                stat,
+                column,
+                from,
+                to,
+            } => Measured::Number(arm::stat_of(r, *stat, column, *from, *to)?),
+            _ => return Err(format!("{e:?} on a URDF arm's run")),
+        })
     }
 
     fn metric(&self, m: &Metrics, path: &str) -> Result<Measured, String> {
         let tree = self
             .metrics_json
             .get_or_init(|| serde_json::to_value(m).unwrap_or(Value::Null));
-        match json_at(tree, path) {
-            At::Missing => Err(format!("no metric `{path}`")),
-            At::Null(at) if NULLABLE.contains(&at) => {
-                Ok(Measured::Absent(format!("`{at}` is null for this run")))
-            }
-            At::Null(at) => Err(format!("`{at}` is NaN")),
-            At::Found(v) => v
-                .as_f64()
-                .map(Measured::Number)
-                .ok_or_else(|| format!("`{path}` is not a number: {v}")),
-        }
+        metric_at(tree, path)
     }
 
     /// The hands-on pull of [`Expr::Pull`] (measured once per offset).
@@ -440,12 +601,38 @@ impl Outcome {
         if let Some((_, m)) = self.pulls.borrow().iter().find(|(d, _)| *d == dx) {
             return m.clone();
         }
-        let m = match pull_mm(&self.params, dx) {
+        let Some(params) = self.params() else {
+            return Measured::Absent("no hands-on pull of a URDF arm".into());
+        };
+        let m = match pull_mm(params, dx) {
             Ok(v) => Measured::Number(v),
             Err(e) => Measured::Absent(e),
         };
         self.pulls.borrow_mut().push((dx, m.clone()));
         m
+    }
+}
+
+/// A finite number, or an error.
+fn finite(m: Measured) -> Result<Measured, String> {
+    match m {
+        Measured::Number(v) if !v.is_finite() => Err(format!("the value is {v}")),
+        m => Ok(m),
+    }
+}
+
+/// A metric of the metrics' JSON `tree` at `path`.
+fn metric_at(tree: &Value, path: &str) -> Result<Measured, String> {
+    match json_at(tree, path) {
+        At::Missing => Err(format!("no metric `{path}`")),
+        At::Null(at) if nullable(at) => {
+            Ok(Measured::Absent(format!("`{at}` is null for this run")))
+        }
+        At::Null(at) => Err(format!("`{at}` is NaN")),
+        At::Found(v) => v
+            .as_f64()
+            .map(Measured::Number)
+            .ok_or_else(|| format!("`{path}` is not a number: {v}")),
     }
 }
 
@@ -527,9 +714,8 @@ impl Check {
         if e == Expr::Fails {
             let want = self.equals.as_deref().unwrap_or_default();
             let value = run.value(&e)?.number();
-            return Ok(match run.result() {
-                Err(err) => {
-                    let text = describe(err);
+            return Ok(match run.failure() {
+                Some(Failure { text, .. }) => {
                     // `min` and `max` bound the time of the failure.
                     let timed = (self.min.is_none() && self.max.is_none())
                         || value.is_some_and(|t| within(t, self.min, self.max));
@@ -542,7 +728,7 @@ impl Check {
                         ),
                     }
                 }
-                Ok(_) => Judged {
+                None => Judged {
                     holds: false,
                     value,
                     why: "the run does not fail".into(),

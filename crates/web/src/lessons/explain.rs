@@ -9,8 +9,6 @@
 //! metres shown in mm). Numbers of five or more integer digits are grouped by thousands
 //! (`13,900`).
 
-use impedance_core::Params;
-
 use super::check::{json_at, At};
 use super::{Step, StepRuns, Which};
 
@@ -178,7 +176,7 @@ fn excerpt(s: &str, at: usize) -> String {
 /// The value of a placeholder on the step's runs.
 pub fn value(step: &Step, runs: &StepRuns, name: &str) -> Result<f64, String> {
     if is_param(name) {
-        return param(runs.answer().params(), name);
+        return param(&runs.answer().params_tree(), name);
     }
     let (_, check, which) = step
         .named_checks()
@@ -202,9 +200,8 @@ pub fn value(step: &Step, runs: &StepRuns, name: &str) -> Result<f64, String> {
 }
 
 /// A number of the parameters at a dotted path.
-fn param(p: &Params, path: &str) -> Result<f64, String> {
-    let tree = serde_json::to_value(p).map_err(|e| e.to_string())?;
-    match json_at(&tree, path) {
+fn param(tree: &serde_json::Value, path: &str) -> Result<f64, String> {
+    match json_at(tree, path) {
         At::Found(v) => v
             .as_f64()
             .or_else(|| v.as_bool().map(f64::from))

@@ -21,6 +21,7 @@
 //! | [`explain`] | the explanation's template, filled in from the runs |
 //! | `validate` (tests only) | everything wrong with a lesson: names, plots, controls, checks, templates |
 
+pub mod arm;
 pub mod check;
 pub mod explain;
 pub mod grade;
@@ -34,9 +35,11 @@ pub mod variant;
 use std::collections::BTreeMap;
 use std::sync::OnceLock;
 
-use impedance_core::{ParamError, Params, ParamsBuilder};
+use impedance_core::{Params, ParamsBuilder};
 use serde::Deserialize;
 use serde_json::Value;
+
+use crate::robot::setup::{ArmSetup, Robot};
 
 pub use check::{Check, Expr, Judged, Outcome};
 pub use variant::Range;
@@ -87,6 +90,7 @@ pub const FILES: &[(&str, &str)] = &[
         "admittance-impedance.toml",
         include_str!("../../../../lessons/admittance-impedance.toml"),
     ),
+    ("panda.toml", include_str!("../../../../lessons/panda.toml")),
 ];
 
 /// The panels a step may highlight besides the plots (their `data-card` names).
@@ -331,19 +335,69 @@ pub fn parse(file: &str, text: &str) -> Result<Lesson, String> {
     toml::from_str::<Lesson>(text).map_err(|e| format!("lessons/{file}: {e}"))
 }
 
-/// The parameters of dotted `pairs` over the preset of their scenario, then `more` over them.
-fn build(
-    pairs: &BTreeMap<String, Value>,
-    more: &BTreeMap<String, Value>,
-) -> Result<Params, ParamError> {
+/// What a step simulates: the paper's planar arm, or a URDF arm (docs/model.md §18) as the
+/// arm page sets it up (a preset of [`impedance_core::arm::ARM_SCENARIOS`] and overrides).
+#[derive(Clone, Debug, PartialEq)]
+#[allow(clippy::large_enum_variant)] // one per run of a step, not an array of them
+pub enum Setup {
+    /// The planar arm's parameters.
+    Planar(Params),
+    /// A URDF arm's setup.
+    Arm(ArmSetup),
+}
+
+impl Setup {
+    /// The planar arm's parameters, `None` for a URDF arm.
+    pub fn planar(&self) -> Option<&Params> {
+        match self {
+            Setup::Planar(p) => Some(p),
+            Setup::Arm(_) => None,
+        }
+    }
+}
+
+/// Whether dotted `pairs` set up a URDF arm: a `robot.model` other than `planar`, or an arm's
+/// scenario.
+fn is_arm(pairs: &BTreeMap<String, Value>) -> bool {
+    let model = pairs.get("robot.model").and_then(Value::as_str);
+    let scenario = pairs.get("scenario").and_then(Value::as_str);
+    model.is_some_and(|m| m != "planar")
+        || scenario.is_some_and(impedance_core::arm::ArmParams::is_arm_scenario)
+}
+
+/// The parameters of dotted `pairs` over the preset of their scenario, then `more` over them:
+/// the planar arm's, or a URDF arm's when `pairs` set one up ([`is_arm`]; the arm is
+/// `robot.model`, `panda` by default, the scenario `panda-free` by default). The error names the
+/// field, the value and the range.
+fn build(pairs: &BTreeMap<String, Value>, more: &BTreeMap<String, Value>) -> Result<Setup, String> {
+    if is_arm(pairs) {
+        let name = pairs
+            .get("robot.model")
+            .and_then(Value::as_str)
+            .unwrap_or("panda");
+        let robot = Robot::from_name(name)
+            .filter(|r| *r != Robot::Planar)
+            .ok_or_else(|| format!("robot.model = `{name}`: a lesson runs `panda` or `ur5`"))?;
+        let scenario = pairs
+            .get("scenario")
+            .and_then(Value::as_str)
+            .unwrap_or("panda-free");
+        let mut all = pairs.clone();
+        all.extend(more.iter().map(|(k, v)| (k.clone(), v.clone())));
+        let sets = all
+            .into_iter()
+            .filter(|(k, _)| k != "scenario" && k != "robot.model")
+            .collect();
+        return ArmSetup::new(robot, scenario, sets).map(Setup::Arm);
+    }
     let mut b = ParamsBuilder::new();
     for (k, v) in pairs.iter().filter(|(k, _)| *k == "scenario") {
-        b.set_value(k, v.clone())?;
+        b.set_value(k, v.clone()).map_err(|e| e.to_string())?;
     }
     for (k, v) in pairs.iter().chain(more).filter(|(k, _)| *k != "scenario") {
-        b.set_value(k, v.clone())?;
+        b.set_value(k, v.clone()).map_err(|e| e.to_string())?;
     }
-    b.build()
+    b.build().map(Setup::Planar).map_err(|e| e.to_string())
 }
 
 /// The runs a step's checks are measured on: the setup's, the answer's (the setup with the
@@ -372,13 +426,13 @@ impl StepRuns {
 
 impl Step {
     /// The parameters of the step's setup.
-    pub fn params(&self) -> Result<Params, ParamError> {
+    pub fn params(&self) -> Result<Setup, String> {
         build(&self.setup, &BTreeMap::new())
     }
 
     /// The parameters once the question is answered (the setup and the reveal; for a design
     /// task, the setup and the solution).
-    pub fn revealed(&self) -> Result<Params, ParamError> {
+    pub fn revealed(&self) -> Result<Setup, String> {
         match &self.question.task {
             Some(t) => build(&self.setup, &t.solution),
             None => build(&self.setup, &self.question.reveal),
@@ -386,20 +440,25 @@ impl Step {
     }
 
     /// The parameters of the counterfactual run (the setup and its `set`).
-    pub fn counterfactual(&self) -> Result<Params, ParamError> {
+    pub fn counterfactual(&self) -> Result<Setup, String> {
         build(&self.setup, &self.question.counterfactual.set)
     }
 
     /// The step's runs (none simulated yet).
-    pub fn runs(&self) -> Result<StepRuns, ParamError> {
+    pub fn runs(&self) -> Result<StepRuns, String> {
         let setup = self.params()?;
         let answer = self.revealed()?;
         let counterfactual = self.counterfactual()?;
         Ok(StepRuns {
-            answer: (answer != setup).then(|| Outcome::new(answer)),
-            counterfactual: (counterfactual != setup).then(|| Outcome::new(counterfactual)),
-            setup: Outcome::new(setup),
+            answer: (answer != setup).then(|| Outcome::of(answer)),
+            counterfactual: (counterfactual != setup).then(|| Outcome::of(counterfactual)),
+            setup: Outcome::of(setup),
         })
+    }
+
+    /// Whether the step runs a URDF arm (its setup names one).
+    pub fn arm(&self) -> bool {
+        is_arm(&self.setup)
     }
 
     /// Whether the highlighted plots are veiled until the pick: the question reveals nothing by

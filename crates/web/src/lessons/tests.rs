@@ -15,7 +15,34 @@ use impedance_core::record::{Column, Sample};
 use impedance_core::{Run, Scenario};
 
 fn plots() -> Vec<&'static str> {
-    PlotKind::ALL.iter().map(|k| k.name()).collect()
+    let mut out: Vec<&'static str> = PlotKind::ALL.iter().map(|k| k.name()).collect();
+    out.extend(ARM_CARDS);
+    out
+}
+
+/// A URDF arm's cards (`data-card` of components/robot.rs): its plots, its 3-D view, its metrics.
+const ARM_CARDS: [&str; 11] = [
+    "arm-x",
+    "arm-y",
+    "arm-z",
+    "arm-force",
+    "arm-orientation",
+    "arm-torques",
+    "arm-lyapunov",
+    "arm-eta",
+    "arm-terms",
+    "arm-view",
+    "arm-metrics",
+];
+
+#[test]
+fn the_arm_s_cards_are_its_plots_view_and_metrics() {
+    let plots: Vec<String> = crate::robot::plots::ArmPlot::ALL
+        .iter()
+        .map(|k| format!("arm-{}", k.name()))
+        .chain(["arm-view".to_string(), "arm-metrics".to_string()])
+        .collect();
+    assert_eq!(plots, ARM_CARDS);
 }
 
 fn view_exists(plot: &str, view: &str) -> bool {

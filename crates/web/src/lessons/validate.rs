@@ -143,6 +143,23 @@ fn step_problems(s: &Step, names: &Names, out: &mut dyn FnMut(String)) {
         if !names.plots.contains(&name.as_str()) && !PANELS.contains(&name.as_str()) {
             out(format!("look: no plot or panel `{name}`"));
         }
+        // A URDF arm's step looks at the arm's cards, a planar step at the planar ones.
+        if s.arm() != name.starts_with("arm-") {
+            out(format!(
+                "look: `{name}` is not on the page of this step's arm ({})",
+                if s.arm() {
+                    "a URDF arm"
+                } else {
+                    "the planar arm"
+                }
+            ));
+        }
+    }
+    if s.arm() && !s.controls.is_empty() {
+        out("controls: a URDF arm's step shows no planar controls".into());
+    }
+    if s.arm() && (s.mode != super::Mode::Runs || s.question.pull.is_some()) {
+        out("a URDF arm's step runs the 5-second runs (no hands-on pull)".into());
     }
     for (plot, view) in &s.views {
         if !(names.view)(plot, view) {
