@@ -45,10 +45,10 @@ pub fn App() -> impl IntoView {
             <lessons::LessonList/>
             <div class="layout">
                 <aside class="controls" aria-label="controls">
+                    <lessons::LessonCard/>
                     <robot::RobotPicker/>
                     <div class="urdf-only">{move || lab.arm.on().then(|| view! { <robot::ArmControls/> <robot::ArmSweepPanel/> })}</div>
                     <div class="planar-only">
-                    <lessons::LessonCard/>
                     <scenario::ScenarioPanel/>
                     <sweep::SweepPanel/>
                     {Group::ALL.into_iter().map(|g| view! {

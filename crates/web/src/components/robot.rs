@@ -937,7 +937,8 @@ fn ViewCard() -> impl IntoView {
     };
     let index = move || lab.arm.index.get().min(last());
     view! {
-        <section class="card arm-view-card" data-card="arm-view">
+        <section class="card arm-view-card" data-card="arm-view"
+            class:highlight=move || lab.looking("arm-view")>
             <h3>{move || lab.arm.setup.with(|s| s.as_ref().map(|s| format!("{} in 3-D", s.params.robot.model)).unwrap_or_default())}</h3>
             <canvas data-arm-view="" node_ref=canvas class="arm-view"
                 aria-label="the arm in 3-D: drag to orbit, wheel or pinch to zoom"
@@ -957,10 +958,16 @@ fn ViewCard() -> impl IntoView {
 /// One plot's card.
 #[component]
 fn ArmPlotCard(kind: ArmPlot) -> impl IntoView {
+    let lab = use_lab();
     let canvas = use_canvases().node_ref(CanvasId::ArmPlot(kind));
+    // A lesson step's plots to look at (`arm-x`, ...), veiled until the pick as the planar ones.
+    let name = format!("arm-{}", kind.name());
+    let (n1, n2) = (name.clone(), name.clone());
     view! {
-        <section class="card plot-card arm-plot-card" data-card=format!("arm-{}", kind.name())>
+        <section class="card plot-card arm-plot-card" data-card=name
+            class:highlight=move || lab.looking(&n1) class:veiled=move || lab.veiled(&n2)>
             <canvas data-arm-plot=kind.name() node_ref=canvas aria-label=format!("plot: {}", kind.title())></canvas>
+            <div class="veil-note">"Predict first: pick an answer"</div>
         </section>
     }
 }
@@ -1036,7 +1043,8 @@ fn ArmMetricsPanel() -> impl IntoView {
         r
     };
     view! {
-        <section class="card metrics-card" id="arm-metrics">
+        <section class="card metrics-card" id="arm-metrics" data-card="arm-metrics"
+            class:highlight=move || lab.looking("arm-metrics")>
             <h3>"Metrics"</h3>
             <table><tbody>
                 {move || rows().into_iter().map(|(k, v)| view! { <tr><th>{k}</th><td>{v}</td></tr> }).collect_view()}
