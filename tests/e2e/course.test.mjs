@@ -164,3 +164,71 @@ test("the damping-ratio lesson's ζ readout, free and in contact, follows the sl
     await context.close();
   }
 });
+
+/** The drawing areas of the arm's plots on screen under 150 px (their canvases' data-plot-area). */
+async function squeezedArmPlots(page, where) {
+  await page.waitForFunction(() => [...document.querySelectorAll('canvas[data-arm-plot]')]
+    .filter((c) => c.checkVisibility() && c.clientHeight > 0)
+    .every((c) => c.dataset.plotArea && c.dataset.plotArea !== 'none'), null, { timeout: T_RUN }).catch(() => {});
+  const areas = await page.evaluate(() => [...document.querySelectorAll('canvas[data-arm-plot]')]
+    .filter((c) => c.checkVisibility() && c.clientHeight > 0)
+    .map((c) => ({ plot: c.dataset.armPlot, css: c.clientHeight, area: c.dataset.plotArea || null })));
+  return areas
+    .filter((a) => { const h = Number((a.area || '').split(' ')[1]); return !(h >= 150 && h <= a.css); })
+    .map((a) => `${where}: arm plot ${a.plot}: drawing area ${a.area ?? 'not drawn'} px in a canvas ${a.css} px high`);
+}
+
+test('the Panda lesson switches the page to the arm, reveals on the arm and switches back', { timeout: 16 * T_RUN }, async () => {
+  for (const [w, h, present] of [[1024, 768, true], [1600, 1000, false]]) {
+    const { page, context, log } = await openPage(browser, '', { viewport: { width: w, height: h } });
+    try {
+      const squeezed = [];
+      const names = await page.evaluate(() => window.__impedanceLab.lessons);
+      assert.ok(names.includes('panda'), `the Panda lesson is listed: ${names}`);
+      for (let n = 1; ; n++) {
+        const info = await step(page, `?lesson=panda&step=${n}${present ? '&present=1' : ''}`, 'panda', n);
+        await page.waitForFunction(() => window.__impedanceLab.idle() && window.__impedanceLab.shownParam('robot.model') === 'panda', null, { timeout: T_RUN });
+        await shot(page, `lesson-panda-${n}-open-${present ? 'present-' : ''}${w}x${h}`);
+        assert.equal(await page.locator('#app.urdf-arm').count(), 1, `step ${n}: the page shows the URDF arm`);
+        // What to look at: one of the arm's cards, highlighted and on screen; the card beside it.
+        const looks = await page.evaluate(() => [...document.querySelectorAll('.card.highlight')].filter((el) => el.checkVisibility()).map((el) => el.dataset.card));
+        // The 3-D view: always on the arm's page, in presenter mode when the step looks at it.
+        if (!present || looks.includes('arm-view')) assert.ok(await page.locator('canvas[data-arm-view]').isVisible(), `step ${n}: the 3-D view`);
+        assert.ok(looks.length > 0 && looks.every((c) => c.startsWith('arm-')), `step ${n}: the arm's cards highlighted: ${looks}`);
+        assert.equal(await page.locator('.card.veiled').count() > 0, info.veils, `step ${n}: veiled until the pick: ${info.veils}`);
+        for (const sel of ['#lesson-question', '#lesson-card .choice']) {
+          const b = await page.locator(sel).first().boundingBox();
+          assert.ok(b && b.y >= 0 && b.y + b.height <= h + 0.5, `step ${n}: ${sel} on screen at ${w}x${h}: ${JSON.stringify(b)}`);
+        }
+        await page.click(`#lesson-card .choice[data-choice-index="${info.answer}"]`);
+        await page.waitForSelector('#lesson-explain', { timeout: T_RUN });
+        const explain = await page.textContent('#lesson-explain');
+        assert.ok(explain.startsWith('Right.'), `step ${n}: ${explain}`);
+        assert.doesNotMatch(explain, /[{}]|could not be computed|NaN/, `step ${n}: a filled-in explanation: ${explain}`);
+        // The reveal is in the arm's run on screen.
+        const reveal = Object.entries(info.reveal);
+        if (reveal.length > 0) {
+          await page.waitForFunction((pairs) => window.__impedanceLab.idle() && pairs.every(([p, v]) => {
+            const j = (t) => { try { return JSON.parse(t); } catch { return t; } };
+            return JSON.stringify(j(window.__impedanceLab.shownParam(p))) === JSON.stringify(j(v));
+          }), reveal, { timeout: T_RUN });
+        }
+        assert.equal(await page.locator('.card.veiled').count(), 0, `step ${n}: nothing veiled after the pick`);
+        await shot(page, `lesson-panda-${n}-${present ? 'present-' : ''}${w}x${h}`);
+        squeezed.push(...(await squeezedArmPlots(page, `panda ${n} at ${w}x${h}`)));
+        if (!(await page.locator('#lesson-next').count())) break;
+      }
+      assert.deepEqual(squeezed, [], 'every arm plot keeps a drawing area of 150 px or more');
+      assert.deepEqual(log.pageErrors, [], 'no page error');
+      if (present) continue;
+      // A planar lesson opened from the list puts the planar arm back.
+      await page.getByRole('button', { name: 'Lessons' }).click();
+      await page.click('.lesson-open[data-lesson="feel-impedance"]');
+      await page.waitForFunction(() => window.__impedanceLab.lesson?.name === 'feel-impedance' && window.__impedanceLab.shownParam('robot.model') === 'planar', null, { timeout: T_RUN });
+      assert.equal(await page.locator('#app.urdf-arm').count(), 0, 'the planar arm is back');
+      assert.deepEqual(log.pageErrors, [], 'no page error');
+    } finally {
+      await context.close();
+    }
+  }
+});

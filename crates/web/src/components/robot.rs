@@ -938,11 +938,12 @@ fn ViewCard() -> impl IntoView {
     let index = move || lab.arm.index.get().min(last());
     view! {
         <section class="card arm-view-card" data-card="arm-view"
-            class:highlight=move || lab.looking("arm-view")>
+            class:highlight=move || lab.looking("arm-view") class:veiled=move || lab.veiled("arm-view")>
             <h3>{move || lab.arm.setup.with(|s| s.as_ref().map(|s| format!("{} in 3-D", s.params.robot.model)).unwrap_or_default())}</h3>
             <canvas data-arm-view="" node_ref=canvas class="arm-view"
                 aria-label="the arm in 3-D: drag to orbit, wheel or pinch to zoom"
                 on:pointerdown=down on:pointermove=moved on:pointerup=up on:pointercancel=up on:wheel=wheel></canvas>
+            <div class="veil-note">"Predict first: pick an answer"</div>
             <div class="buttons view-buttons">
                 <button id="view-front" on:click=move |_| preset(Preset::Front)>"Front"</button>
                 <button id="view-side" on:click=move |_| preset(Preset::Side)>"Side"</button>
@@ -1044,7 +1045,7 @@ fn ArmMetricsPanel() -> impl IntoView {
     };
     view! {
         <section class="card metrics-card" id="arm-metrics" data-card="arm-metrics"
-            class:highlight=move || lab.looking("arm-metrics")>
+            class:highlight=move || lab.looking("arm-metrics") class:veiled=move || lab.veiled("arm-metrics")>
             <h3>"Metrics"</h3>
             <table><tbody>
                 {move || rows().into_iter().map(|(k, v)| view! { <tr><th>{k}</th><td>{v}</td></tr> }).collect_view()}
