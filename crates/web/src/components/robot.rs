@@ -961,11 +961,13 @@ fn ViewCard() -> impl IntoView {
     };
     let index = move || lab.arm.index.get().min(last());
     view! {
-        <section class="card arm-view-card" data-card="arm-view">
+        <section class="card arm-view-card" data-card="arm-view"
+            class:highlight=move || lab.looking("arm-view") class:veiled=move || lab.veiled("arm-view")>
             <h3>{move || lab.arm.setup.with(|s| s.as_ref().map(|s| format!("{} in 3-D", s.params.robot.model)).unwrap_or_default())}</h3>
             <canvas data-arm-view="" node_ref=canvas class="arm-view"
                 aria-label="the arm in 3-D: drag to orbit, wheel or pinch to zoom"
                 on:pointerdown=down on:pointermove=moved on:pointerup=up on:pointercancel=up on:wheel=wheel></canvas>
+            <div class="veil-note">"Predict first: pick an answer"</div>
             <div class="buttons view-buttons">
                 <button id="view-front" on:click=move |_| preset(Preset::Front)>"Front"</button>
                 <button id="view-side" on:click=move |_| preset(Preset::Side)>"Side"</button>
@@ -988,12 +990,17 @@ fn ArmPlotCard(kind: ArmPlot) -> impl IntoView {
         matches!(kind, ArmPlot::Lyapunov | ArmPlot::Eta)
             && lab.arm.setup.with(|s| s.as_ref().is_some_and(classical))
     };
+    // A lesson step's plots to look at (`arm-x`, ...), veiled until the pick as the planar ones.
+    let name = format!("arm-{}", kind.name());
+    let (n1, n2) = (name.clone(), name.clone());
     view! {
-        <section class="card plot-card arm-plot-card" data-card=format!("arm-{}", kind.name())>
+        <section class="card plot-card arm-plot-card" data-card=name
+            class:highlight=move || lab.looking(&n1) class:veiled=move || lab.veiled(&n2)>
             <canvas data-arm-plot=kind.name() node_ref=canvas aria-label=format!("plot: {}", kind.title()) hidden=unused></canvas>
             <p class="hint arm-plot-unused" data-arm-plot-unused=kind.name() hidden=move || !unused()>
                 {format!("{}: not used by the classical law (§19), which has no S_q, V or η; pick robust (47) or adaptive (57) to see it.", kind.title())}
             </p>
+            <div class="veil-note">"Predict first: pick an answer"</div>
         </section>
     }
 }
@@ -1069,7 +1076,8 @@ fn ArmMetricsPanel() -> impl IntoView {
         r
     };
     view! {
-        <section class="card metrics-card" id="arm-metrics">
+        <section class="card metrics-card" id="arm-metrics" data-card="arm-metrics"
+            class:highlight=move || lab.looking("arm-metrics") class:veiled=move || lab.veiled("arm-metrics")>
             <h3>"Metrics"</h3>
             <table><tbody>
                 {move || rows().into_iter().map(|(k, v)| view! { <tr><th>{k}</th><td>{v}</td></tr> }).collect_view()}
