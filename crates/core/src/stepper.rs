@@ -38,7 +38,7 @@
 use std::collections::VecDeque;
 
 use crate::control::{Controller, Law, Planar};
-use crate::environment::{External, ExternalForce, NoForce};
+use crate::environment::{External, ExternalForce};
 use crate::error::SimError;
 use crate::kinematics::Trig;
 use crate::noise::SplitMix64;
@@ -321,17 +321,29 @@ impl Stepper {
         ext: External,
         mut record: impl FnMut(Sample),
     ) -> Result<(), SimError> {
+        self.advance_to(self.k + steps, &ext, &mut record)
+    }
+
+    /// [`Stepper::advance`]'s body, not generic: the recording callback is called through a
+    /// pointer (once per recorded sample) and the external force is matched at every stage
+    /// (External::None included), so that the module holds one loop per law rather than one
+    /// per law, callback and force type (docs/performance.md, "Site size").
+    fn advance_to(
+        &mut self,
+        end: u64,
+        ext: &External,
+        record: &mut dyn FnMut(Sample),
+    ) -> Result<(), SimError> {
         if let Some(e) = &self.failed {
             return Err(e.clone());
         }
-        let end = self.k + steps;
         // One copy of the loop per law, with the law inlined into its step.
         let law = self.lp.law().clone();
         let result = match &law {
-            Law::Robust(c) => self.run(end, ext, c, &mut record),
-            Law::Adaptive(c) => self.run(end, ext, c, &mut record),
-            Law::Classical(c) => self.run(end, ext, c, &mut record),
-            Law::Custom(c) => self.run(end, ext, c.as_ref(), &mut record),
+            Law::Robust(c) => self.run(end, ext, c, record),
+            Law::Adaptive(c) => self.run(end, ext, c, record),
+            Law::Classical(c) => self.run(end, ext, c, record),
+            Law::Custom(c) => self.run(end, ext, c.as_ref(), record),
         };
         result.map_err(|e| self.fail(e))
     }
@@ -339,25 +351,24 @@ impl Stepper {
     fn run<L: Controller<Planar> + ?Sized>(
         &mut self,
         end: u64,
-        ext: External,
+        ext: &External,
         law: &L,
-        record: &mut impl FnMut(Sample),
+        record: &mut dyn FnMut(Sample),
     ) -> Result<(), SimError> {
-        match (self.sampled.is_some(), ext) {
-            (true, External::None) => self.run_sampled(end, &NoForce, law, record),
-            (true, ext) => self.run_sampled(end, &ext, law, record),
-            (false, External::None) => self.run_continuous(end, &NoForce, law, record),
-            (false, ext) => self.run_continuous(end, &ext, law, record),
+        if self.sampled.is_some() {
+            self.run_sampled(end, ext, law, record)
+        } else {
+            self.run_continuous(end, ext, law, record)
         }
     }
 
     /// The paper's continuous-time loop: the controller at every RK4 stage.
-    fn run_continuous<E: ExternalForce, L: Controller<Planar> + ?Sized>(
+    fn run_continuous<L: Controller<Planar> + ?Sized>(
         &mut self,
         end: u64,
-        ext: &E,
+        ext: &External,
         law: &L,
-        record: &mut impl FnMut(Sample),
+        record: &mut dyn FnMut(Sample),
     ) -> Result<(), SimError> {
         let lp = &self.lp;
         let dt = self.dt;
@@ -403,12 +414,12 @@ impl Stepper {
     ///
     /// Its RK4 step is written out as in [`Stepper::run_continuous`], on purpose: one shared step
     /// taking the stage as a closure loses the stage's inlining (docs/performance.md).
-    fn run_sampled<E: ExternalForce, L: Controller<Planar> + ?Sized>(
+    fn run_sampled<L: Controller<Planar> + ?Sized>(
         &mut self,
         end: u64,
-        ext: &E,
+        ext: &External,
         law: &L,
-        record: &mut impl FnMut(Sample),
+        record: &mut dyn FnMut(Sample),
     ) -> Result<(), SimError> {
         let dt = self.dt;
         let h6 = dt / 6.0;
