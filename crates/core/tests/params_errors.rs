@@ -6,6 +6,7 @@ wasm_bindgen_test::wasm_bindgen_test_configure!(run_in_browser);
 
 mod common;
 
+use impedance_core::arm::ArmParams;
 use impedance_core::kinematics::{Links, Trig};
 use impedance_core::params::{MAX_SAMPLES, MAX_STEPS, SPECS};
 use impedance_core::{simulate, ParamError, Params, ParamsBuilder, Scenario, SimError};
@@ -541,4 +542,70 @@ fn negative_noise_and_unknown_force_map_are_named() {
         impedance_core::params::ForceMap::None
     );
     assert!(!p.controller.model_feedforward);
+}
+
+/// A mismatch deep in the tree is named to the element: in a list of events, in a pair, in an
+/// optional list that is off in the preset (the URDF arm's `robot.gravity`), a map's entry; an
+/// untagged choice (`controller.torque_limit`: a name, a number or a list) by its own name. The
+/// paths `serde_path_to_error` gave, now found by the walk of `params/typed.rs`.
+#[wasm_bindgen_test(unsupported = test)]
+fn wrong_type_deep_in_the_tree_names_the_element() {
+    let planar: &[(&str, &str)] = &[
+        (
+            r#"{"events": [{"t": 1, "path": "plant.m2", "value": 1}, {"t": "y", "path": "plant.m2", "value": 1}]}"#,
+            "events[1].t",
+        ),
+        (
+            r#"{"events": [{"t": 1, "path": "plant.m2", "value": 1, "x": 2}]}"#,
+            "events[0].x",
+        ),
+        (r#"{"events": [1]}"#, "events[0]"),
+        (
+            r#"{"impedance": {"stiffness": [1, "a"]}}"#,
+            "impedance.stiffness[1]",
+        ),
+        (
+            r#"{"impedance": {"stiffness": [1, 2, 3]}}"#,
+            "impedance.stiffness",
+        ),
+        (
+            r#"{"controller": {"gamma": "a"}, "wall": {"enabled": 2}}"#,
+            "controller.gamma",
+        ),
+    ];
+    for (text, path) in planar {
+        match Params::from_json(text) {
+            Err(e @ ParamError::WrongType { .. }) => assert_eq!(e.field(), Some(*path), "{text}"),
+            other => panic!("{text}: expected WrongType, got {other:?}"),
+        }
+    }
+    let arm: &[(&str, serde_json::Value, &str)] = &[
+        (
+            "robot.gravity",
+            serde_json::json!([0, 0, "a"]),
+            "robot.gravity[2]",
+        ),
+        ("robot.gravity", serde_json::json!([0, 0]), "robot.gravity"),
+        (
+            "robot.lock",
+            serde_json::json!({"panda_joint1": 1, "x": [2]}),
+            "robot.lock.x",
+        ),
+        ("robot.q0", serde_json::json!([1, "a"]), "robot.q0[1]"),
+        (
+            "controller.torque_limit",
+            serde_json::json!([1, "a"]),
+            "controller.torque_limit",
+        ),
+    ];
+    for (path, v, field) in arm {
+        match ArmParams::build("panda-free", &[(path.to_string(), v.clone())]) {
+            Err(e @ ParamError::WrongType { .. }) => assert_eq!(e.field(), Some(*field), "{path}"),
+            other => panic!("{path} = {v}: expected WrongType, got {other:?}"),
+        }
+    }
+    match ArmParams::build("panda-free", &[("robot.foo".into(), serde_json::json!(1))]) {
+        Err(ParamError::UnknownField { path }) => assert_eq!(path, "robot.foo"),
+        other => panic!("robot.foo: expected UnknownField, got {other:?}"),
+    }
 }

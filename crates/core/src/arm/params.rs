@@ -9,6 +9,7 @@ use serde::{Deserialize, Serialize};
 use serde_json::Value;
 
 use crate::error::{ParamError, Range};
+use crate::params::typed::typed;
 use crate::params::{ControllerKind, ForceMap, SensorParams};
 
 /// The task the controller tracks (docs/model.md §18).
@@ -445,15 +446,14 @@ impl ArmParams {
         for (path, value) in sets {
             set_path(&mut tree, path, value.clone())?;
         }
-        let p: ArmParams = serde_path_to_error::deserialize(tree).map_err(|e| {
-            let path = e.path().to_string();
-            let inner = e.into_inner().to_string();
-            if inner.starts_with("unknown field") {
-                ParamError::UnknownField { path }
+        let reference = || serde_json::to_value(&base).unwrap_or_default();
+        let p: ArmParams = typed(&tree, &reference).map_err(|m| {
+            if m.message.starts_with("unknown field") {
+                ParamError::UnknownField { path: m.path }
             } else {
                 ParamError::WrongType {
-                    path,
-                    message: inner,
+                    path: m.path,
+                    message: m.message,
                 }
             }
         })?;

@@ -26,6 +26,7 @@
 //! | `builder.rs` | [`ParamsBuilder`]: preset + JSON file + `--set`, and [`Params::from_json`] |
 //! | `path.rs` | dotted paths: [`path::split_index`], [`path::get`], [`path::set`], [`path::leaves`] |
 //! | `tree.rs` | the parameters as a JSON tree addressed by a path's keys (shared plumbing) |
+//! | `typed.rs` | typed parameters from a JSON tree, a mismatch named by its path |
 
 mod builder;
 pub mod events;
@@ -33,6 +34,7 @@ pub mod path;
 mod presets;
 mod specs;
 mod tree;
+pub(crate) mod typed;
 mod types;
 mod validate;
 

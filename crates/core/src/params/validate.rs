@@ -5,7 +5,8 @@ use serde_json::Value;
 
 use super::specs::SPECS;
 use super::tree::{keys, slot_mut};
-use super::types::{Params, SensorParams};
+use super::typed::typed;
+use super::types::{Event, Params, Scenario, SensorParams};
 use crate::error::ParamError;
 
 /// The most RK4 steps one run may take (memory and time stay bounded whatever the input).
@@ -99,7 +100,7 @@ impl Params {
 
 /// Typed, validated parameters from a complete JSON tree: whole-number fields checked first
 /// (so that `1.5` or `-1` ticks name the field, the value and the range), then the types
-/// (serde, with the dotted path of a mismatch), then [`Params::validate`].
+/// (serde, with the dotted path of a mismatch, [`typed`]), then [`Params::validate`].
 pub(crate) fn from_tree(mut tree: Value) -> Result<Params, ParamError> {
     for spec in SPECS.iter().filter(|s| s.integer) {
         let Some(keys) = keys(spec.path) else {
@@ -129,15 +130,24 @@ pub(crate) fn from_tree(mut tree: Value) -> Result<Params, ParamError> {
         // A whole number written as a float (`2.0`): take it as the integer it is.
         *node = Value::from(v as u64);
     }
-    let params: Params = serde_path_to_error::deserialize(tree).map_err(|e| {
-        let path = e.path().to_string();
-        ParamError::WrongType {
-            path,
-            message: e.into_inner().to_string(),
-        }
+    let params: Params = typed(&tree, &reference).map_err(|m| ParamError::WrongType {
+        path: m.path,
+        message: m.message,
     })?;
     params.validate()?;
     Ok(params)
+}
+
+/// A tree that fits [`Params`], to name a mismatch's field against ([`typed`]): a preset's,
+/// with one event so that an event's fields are named too.
+fn reference() -> Value {
+    let mut p = Params::preset(Scenario::Paper1);
+    p.events.push(Event {
+        t: 0.0,
+        path: String::new(),
+        value: Value::Null,
+    });
+    serde_json::to_value(p).unwrap_or_default()
 }
 
 /// docs/model.md §13, for the planar and the URDF arm alike: the control period `1 / rate_hz`
