@@ -132,23 +132,8 @@ impl ArmPlot {
         let span = live_span(now, window);
         let mut c = self.chart_over(run, None, None, Some(span), columns);
         c.x_range = Some(span);
-        // Drawn every few frames: the series solid (as the planar arm's scrolling plots; a
-        // dashed polyline is drawn dash by dash), and the effort limits beyond the y range left
-        // out (the first one drawn keeps the legend's entry).
-        let label = c
-            .lines
-            .iter()
-            .find(|l| l.points.len() == 2 && !l.label.is_empty() && l.dashed)
-            .map(|l| l.label.clone());
-        if let Some((_, top)) = c.y_range {
-            c.lines
-                .retain(|l| !(l.dashed && l.points.len() == 2 && l.points[0].1.abs() > top));
-        }
-        if let Some(label) = label {
-            if let Some(first) = c.lines.iter_mut().find(|l| l.dashed && l.points.len() == 2) {
-                first.label = label;
-            }
-        }
+        // Drawn every few frames: the series solid, as the planar arm's scrolling plots (a
+        // dashed polyline is drawn dash by dash).
         for l in c.lines.iter_mut().filter(|l| l.points.len() > 2) {
             l.dashed = false;
         }
@@ -266,26 +251,6 @@ impl ArmPlot {
                         false,
                     ));
                 }
-                for (j, lim) in run.limits.iter().enumerate() {
-                    if let Some(l) = lim {
-                        let color = JOINTS[j % JOINTS.len()];
-                        let label = if j == 0 {
-                            "effort limits".to_string()
-                        } else {
-                            String::new()
-                        };
-                        c.lines.push(
-                            Line::dashed(label.clone(), color, vec![(x0, *l), (x1, *l)])
-                                .width(1.0)
-                                .alpha(0.6),
-                        );
-                        c.lines.push(
-                            Line::dashed("", color, vec![(x0, -*l), (x1, -*l)])
-                                .width(1.0)
-                                .alpha(0.6),
-                        );
-                    }
-                }
                 // The limits far beyond the torques would flatten them: the torques set the range.
                 let peak =
                     (1..=run.n)
@@ -301,6 +266,25 @@ impl ArmPlot {
                     .fold(f64::INFINITY, |m, l| m.min(*l));
                 let top = (peak * 1.15).max(1e-3).min(lim.max(peak) * 1.05);
                 c.y_range = Some((-top, top));
+                // Only the limits inside the range: plotters clamps a line outside it to the
+                // plot's edge, where it would read as a limit of about `top` N m.
+                let mut label = "effort limits";
+                for (j, lim) in run.limits.iter().enumerate() {
+                    if let Some(l) = lim.filter(|l| *l <= top) {
+                        let color = JOINTS[j % JOINTS.len()];
+                        c.lines.push(
+                            Line::dashed(label, color, vec![(x0, l), (x1, l)])
+                                .width(1.0)
+                                .alpha(0.6),
+                        );
+                        c.lines.push(
+                            Line::dashed("", color, vec![(x0, -l), (x1, -l)])
+                                .width(1.0)
+                                .alpha(0.6),
+                        );
+                        label = "";
+                    }
+                }
             }
             ArmPlot::Lyapunov => {
                 c.y_label = "|S_q| (rad/s), V".into();
@@ -440,8 +424,21 @@ mod tests {
             );
         }
         let tau = ArmPlot::Torques.chart(&run, None, 200);
-        // Seven torques and the two lines of each joint's effort limit.
-        assert_eq!(tau.lines.len(), 7 + 2 * run.limits.iter().flatten().count());
+        // Seven torques and the two lines of each effort limit inside the range, none outside
+        // (plotters would clamp it to the edge), the legend's entry on the first.
+        let (_, top) = tau.y_range.unwrap();
+        let inside: Vec<f64> = run.limits.iter().flatten().copied().filter(|l| *l <= top).collect();
+        let limits: Vec<_> = tau.lines.iter().filter(|l| l.dashed).collect();
+        assert_eq!(tau.lines.len(), 7 + limits.len());
+        let mut levels: Vec<f64> = limits.iter().map(|l| l.points[0].1).collect();
+        levels.sort_by(f64::total_cmp);
+        let mut want: Vec<f64> = inside.iter().flat_map(|l| [*l, -*l]).collect();
+        want.sort_by(f64::total_cmp);
+        assert_eq!(levels, want);
+        assert_eq!(limits[0].label, "effort limits");
+        assert!(limits[1..].iter().all(|l| l.label.is_empty()));
+        // The Panda's wrist limits (12 N m) are inside, its 87 N m ones far outside.
+        assert!(!inside.is_empty() && inside.len() < run.limits.iter().flatten().count());
         let z = ArmPlot::Z.chart(&run, None, 200);
         let last = z.lines[2].points.last().unwrap().1;
         assert!((last - run.series("x3").last().unwrap() * 1e3).abs() < 1e-9);
