@@ -427,7 +427,13 @@ mod tests {
         // Seven torques and the two lines of each effort limit inside the range, none outside
         // (plotters would clamp it to the edge), the legend's entry on the first.
         let (_, top) = tau.y_range.unwrap();
-        let inside: Vec<f64> = run.limits.iter().flatten().copied().filter(|l| *l <= top).collect();
+        let inside: Vec<f64> = run
+            .limits
+            .iter()
+            .flatten()
+            .copied()
+            .filter(|l| *l <= top)
+            .collect();
         let limits: Vec<_> = tau.lines.iter().filter(|l| l.dashed).collect();
         assert_eq!(tau.lines.len(), 7 + limits.len());
         let mut levels: Vec<f64> = limits.iter().map(|l| l.points[0].1).collect();
