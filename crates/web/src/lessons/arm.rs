@@ -13,7 +13,7 @@
 
 use impedance_core::arm::ArmRun;
 
-use super::check::Stat;
+use super::check::{window_stat, Stat};
 
 /// A column of an arm's run, or one derived from its columns.
 #[derive(Clone, Debug, PartialEq, Eq)]
@@ -129,28 +129,17 @@ pub fn stat_of(
     from: f64,
     to: Option<f64>,
 ) -> Result<f64, String> {
-    let end = r.params.sim.duration;
-    let to_s = to.unwrap_or(end);
-    if from >= end || to_s > end * (1.0 + 1e-12) {
-        return Err(format!(
-            "the window {from}..{to_s} s reaches outside the run of {end} s"
-        ));
-    }
     let t = ArmColumn::Col("t".into()).series(r)?;
     let all = column.series(r)?;
-    let v: Vec<f64> = t
-        .iter()
-        .zip(all)
-        .filter(|(t, _)| **t >= from && to.is_none_or(|to| **t <= to))
-        .map(|(_, x)| x)
-        .collect();
-    if v.is_empty() {
-        return Err(format!("no sample in the window {from}..{to_s} s"));
-    }
-    if let Some(x) = v.iter().find(|x| !x.is_finite()) {
-        return Err(format!("{} holds {x} in the window", column.name()));
-    }
-    Ok(stat.of(&v))
+    let samples = t.iter().copied().zip(all);
+    window_stat(
+        stat,
+        column.name(),
+        r.params.sim.duration,
+        from,
+        to,
+        samples,
+    )
 }
 
 #[cfg(test)]

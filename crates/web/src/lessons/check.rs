@@ -649,24 +649,43 @@ fn failure_time(e: &SimError) -> Option<f64> {
 
 /// A statistic of a column over the samples with `from <= t <= to`.
 fn stat_of(r: &Run, stat: Stat, column: Column, from: f64, to: Option<f64>) -> Result<f64, String> {
-    let end = r.params.sim.duration;
+    let samples = r.samples.iter().map(|s| (s.t, s.get(column)));
+    window_stat(
+        stat,
+        column.name(),
+        r.params.sim.duration,
+        from,
+        to,
+        samples,
+    )
+}
+
+/// `stat` over the `(t, value)` samples with `from <= t <= to` (`to = None`: the run's end
+/// `end`, s) of the column `name`, for the planar and the URDF arms alike: the window must lie in
+/// the run and hold a sample, and every value in it be finite.
+pub(super) fn window_stat(
+    stat: Stat,
+    name: impl std::fmt::Display,
+    end: f64,
+    from: f64,
+    to: Option<f64>,
+    samples: impl Iterator<Item = (f64, f64)>,
+) -> Result<f64, String> {
     let to_s = to.unwrap_or(end);
     if from >= end || to_s > end * (1.0 + 1e-12) {
         return Err(format!(
             "the window {from}..{to_s} s reaches outside the run of {end} s"
         ));
     }
-    let v: Vec<f64> = r
-        .samples
-        .iter()
-        .filter(|s| s.t >= from && to.is_none_or(|t| s.t <= t))
-        .map(|s| s.get(column))
+    let v: Vec<f64> = samples
+        .filter(|(t, _)| *t >= from && to.is_none_or(|to| *t <= to))
+        .map(|(_, x)| x)
         .collect();
     if v.is_empty() {
         return Err(format!("no sample in the window {from}..{to_s} s"));
     }
     if let Some(x) = v.iter().find(|x| !x.is_finite()) {
-        return Err(format!("{} holds {x} in the window", column.name()));
+        return Err(format!("{name} holds {x} in the window"));
     }
     Ok(stat.of(&v))
 }
