@@ -20,7 +20,11 @@ setup_node
 # The module is linked in crates/web-module (the page crate is its dependency) with the `web`
 # profile of Cargo.toml: the page's code built for size, the simulation at opt-level 3
 # (docs/performance.md, "Site size"). Its files keep the page crate's name.
-wasm-pack --log-level warn build crates/web-module --profile web --no-opt --target web \
+# Leptos's `erase_components` types each component's view as `AnyView`: one instantiation of
+# the view code instead of one per component's view type (68 kB raw, 50 kB gzipped of the
+# module; docs/performance.md, "Site size"). The core does not read the flag: its code is the same.
+RUSTFLAGS="${RUSTFLAGS:+$RUSTFLAGS }--cfg erase_components" \
+    wasm-pack --log-level warn build crates/web-module --profile web --no-opt --target web \
     --out-dir ../../pkg --out-name impedance_web --no-typescript --no-pack
 ls -l pkg/impedance_web_bg.wasm
 node scripts/render-model.mjs docs/model.md model.html
