@@ -203,3 +203,26 @@ pub fn norm<const N: usize>(v: &nalgebra::SVector<f64, N>) -> f64 {
     }
     s.sqrt()
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The series agrees with libm's sine and cosine to 2 epsilon of their own size over the
+    /// whole range it serves, its largest step included, where the sine's last term, d^9 / 9!,
+    /// is about 3 epsilon of sin d: the bound needs that term.
+    #[test]
+    fn small_sincos_agrees_with_libm_over_its_range() {
+        let eps = |a: f64, b: f64| (a - b).abs() / (f64::EPSILON * b.abs());
+        let (mut ws, mut wc) = (0.0f64, 0.0f64);
+        for i in 1..=1000 {
+            for sign in [1.0, -1.0] {
+                let d = sign * SHIFT_MAX * f64::from(i) / 1000.0;
+                let (s, c) = small_sincos(d);
+                ws = ws.max(eps(s, libm::sin(d)));
+                wc = wc.max(eps(c, libm::cos(d)));
+            }
+        }
+        assert!(ws <= 2.0 && wc <= 2.0, "worst sin {ws}, cos {wc} epsilon");
+    }
+}
