@@ -35,6 +35,9 @@ struct Inner {
     sent: Option<(Request, Params)>,
     /// Runs finished and drawn.
     runs: u64,
+    /// The first preview is computed here: the worker is still loading its copy of the module
+    /// then, and the main thread has its own already (docs/performance.md, "Ready").
+    first_here: bool,
 }
 
 /// The runner's handle (`Copy`; provided through context).
@@ -62,6 +65,7 @@ impl Runner {
                 worker: None,
                 sent: None,
                 runs: 0,
+                first_here: false,
             }),
         }
     }
@@ -86,6 +90,7 @@ impl Runner {
         self.inner.update_value(|i| {
             i.worker = worker;
             i.scheduler = scheduler;
+            i.first_here = true;
         });
         self.execute(cmds);
     }
@@ -187,9 +192,11 @@ impl Runner {
                 .params
                 .with_untracked(|p| if req.exact { p.clone() } else { preview_of(p) });
         let sent = self.inner.try_update_value(|i| {
+            let here = std::mem::take(&mut i.first_here) && !req.exact;
             let ok = i
                 .worker
                 .as_ref()
+                .filter(|_| !here)
                 .map(|w| w.send(req.id, worker::Request::Run(&params)));
             i.sent = Some((req, params));
             ok
