@@ -74,9 +74,32 @@ async function start() {
   setInterval(update, 3600 * 1000);
 }
 
-// After the page's load, so that the worker's first download does not compete with the page's.
+// Once the page shows its first run (body[data-ready="1"]), so that the worker's install (it
+// fetches and hashes the whole site) does not compete with the page's start for the network
+// and the CPU; 5 s after the load at the latest, so that a build whose module fails to start
+// still gets a worker, and with it the next build.
 if (build && build !== 'dev' && 'serviceWorker' in navigator) {
-  const go = () => start().catch((err) => console.warn('Impedance Lab works online only here:', err));
-  if (document.readyState === 'complete') go();
-  else window.addEventListener('load', go, { once: true });
+  let started = false;
+  const go = () => {
+    if (started) return;
+    started = true;
+    start().catch((err) => console.warn('Impedance Lab works online only here:', err));
+  };
+  const ready = () => document.body && document.body.dataset.ready === '1';
+  const afterLoad = () => {
+    if (ready()) return go();
+    const seen = new MutationObserver(() => {
+      if (ready()) {
+        seen.disconnect();
+        go();
+      }
+    });
+    seen.observe(document.body, { attributes: true, attributeFilter: ['data-ready'] });
+    setTimeout(() => {
+      seen.disconnect();
+      go();
+    }, 5000);
+  };
+  if (document.readyState === 'complete') afterLoad();
+  else window.addEventListener('load', afterLoad, { once: true });
 }
