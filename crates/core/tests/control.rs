@@ -9,7 +9,8 @@ wasm_bindgen_test::wasm_bindgen_test_configure!(run_in_browser);
 use std::sync::Arc;
 
 use impedance_core::control::{
-    Adaptive, Classical, Command, ControlError, Controller, Dense, Law, Observation, Planar, Robust,
+    Adaptive, Classical, Command, ControlError, Controller, Dense, Dynamics, Law, Observation,
+    Planar, Robust,
 };
 use impedance_core::dynamics::Body;
 use impedance_core::params::ControllerKind;
@@ -182,7 +183,11 @@ fn a_law_from_outside_gets_the_clamp_and_its_failure_names_the_time() {
 #[wasm_bindgen_test(unsupported = test)]
 fn dense_values_round_trip() {
     let m = nalgebra::Matrix2::new(1.0, 2.0, 3.0, 4.0);
-    assert_eq!(m.shape(), (2, 2));
+    // The trait's own `shape` (nalgebra's inherent one would hide it), as a law from outside
+    // and the Python package read it.
+    assert_eq!(Dense::shape(&m), (2, 2));
+    assert_eq!(Dense::shape(&nalgebra::Matrix2x3::<f64>::zeros()), (2, 3));
+    assert_eq!(Dense::shape(&Vector2::new(1.0, 2.0)), (2, 1));
     assert_eq!(Dense::values(&m), &[1.0, 3.0, 2.0, 4.0]);
     assert_eq!(
         <nalgebra::Matrix2<f64>>::from_values((2, 2), m.values()),
@@ -191,7 +196,7 @@ fn dense_values_round_trip() {
     assert_eq!(<Vector2<f64>>::from_values((3, 1), &[1.0, 2.0, 3.0]), None);
     assert_eq!(<Vector2<f64>>::from_values((2, 1), &[1.0]), None);
     let d = <nalgebra::DVector<f64>>::from_values((3, 1), &[1.0, 2.0, 3.0]).unwrap();
-    assert_eq!(d.zeros_like().shape(), (3, 1));
+    assert_eq!(Dense::shape(&d.zeros_like()), (3, 1));
 }
 
 /// New parameters for a running loop keep a law from outside (docs/model.md §7): `set_params`
@@ -216,4 +221,80 @@ fn set_params_keeps_a_law_from_outside() {
         taus.iter().all(|t| *t == [5.0, -5.0]),
         "the built-in law took over: {taus:?}"
     );
+}
+
+/// A law from outside that checks, at every call, Property 3 with the model it is handed:
+/// `W(q, qd, qd_r, qdd_r) p^ = M^ qdd_r + C^ qd_r + G^` with `p^` from
+/// [`Dynamics::parameters`] (docs/model.md §2), and records the worst residual, N m.
+struct Property3 {
+    worst: std::sync::Mutex<f64>,
+}
+
+impl Controller<Planar> for Property3 {
+    fn control(&self, o: &Observation<'_, Planar>) -> Result<Command<Planar>, ControlError> {
+        let qd_r = Vector2::new(0.3 - o.qd[1], 0.7 + 0.5 * o.qd[0]);
+        let qdd_r = Vector2::new(-1.1 + o.q[0], 2.3 * o.q[1]);
+        let p_hat = o.model.parameters();
+        let lhs = o.regressor(&qd_r, &qdd_r) * p_hat;
+        let rhs = o.m_hat() * qdd_r + o.c_hat() * qd_r + o.g_hat();
+        let r = (lhs - rhs).norm() / rhs.norm().max(1.0);
+        if let Ok(mut w) = self.worst.lock() {
+            *w = w.max(r);
+        }
+        Ok(Command::torque(o.g_hat()))
+    }
+}
+
+/// The estimated parameters a law is handed are the ones `M^`, `C^` and `G^` are computed
+/// from: Property 3 holds with them along a run, to rounding.
+#[wasm_bindgen_test(unsupported = test)]
+fn the_parameters_a_law_is_handed_satisfy_property_3() {
+    for s in [Scenario::Paper1, Scenario::Paper3] {
+        let p = short(s, 0.5);
+        let law = Arc::new(Property3 {
+            worst: std::sync::Mutex::new(0.0),
+        });
+        simulate_with_law(&p, Law::Custom(law.clone())).unwrap();
+        let worst = *law.worst.lock().unwrap();
+        assert!(
+            worst < 1e-12,
+            "{}: |W p^ - (M^ qdd_r + C^ qd_r + G^)| / |..| up to {worst:e}",
+            s.name()
+        );
+    }
+}
+
+/// (47) at `S_q = 0` with `lambda = 0` (a valid setting, docs/model.md §6): both terms that
+/// divide by a boundary layer (`u` of (39) and `u_r`) are zero, not 0/0: the torque is the
+/// model's alone, and finite.
+#[wasm_bindgen_test(unsupported = test)]
+fn forty_seven_at_zero_sliding_with_no_boundary_layer_is_finite() {
+    struct AtRest(Robust);
+    impl Controller<Planar> for AtRest {
+        fn control(&self, o: &Observation<'_, Planar>) -> Result<Command<Planar>, ControlError> {
+            // On the modified trajectory at rest: e = 0, xt_dot = xt_ddot = 0, qd = 0, so
+            // qp_dot = 0 and S_q = 0 exactly.
+            let mut at = o.clone();
+            at.xt = at.x;
+            at.xt_dot = Vector2::zeros();
+            at.xt_ddot = Vector2::zeros();
+            at.x_dot = Vector2::zeros();
+            at.qd = Vector2::zeros();
+            let c = self.0.control(&at)?;
+            assert_eq!(c.s_q, Vector2::zeros());
+            assert!(
+                c.tau.iter().all(|t| t.is_finite()),
+                "tau = {:?} at S_q = 0, lambda = 0",
+                c.tau
+            );
+            assert_eq!(c.terms.u, Vector2::zeros(), "u of (39)");
+            assert_eq!(c.terms.u_r, Vector2::zeros(), "u_r");
+            Ok(c)
+        }
+    }
+    let mut p = short(Scenario::Paper1, 0.05);
+    p.controller.lambda = 0.0;
+    let est = Body::from(&p.estimate);
+    let law = AtRest(Robust::new(&p.controller, &est));
+    simulate_with_law(&p, Law::Custom(Arc::new(law))).unwrap();
 }
