@@ -9,7 +9,7 @@ wasm_bindgen_test::wasm_bindgen_test_configure!(run_in_browser);
 use std::sync::Arc;
 
 use impedance_core::control::{
-    Adaptive, Classical, Command, ControlError, Controller, Dense, Dynamics, Law, Observation,
+    Adaptive, Arm, Classical, Command, ControlError, Controller, Dense, Dynamics, Law, Observation,
     Planar, Robust,
 };
 use impedance_core::dynamics::Body;
@@ -297,4 +297,28 @@ fn forty_seven_at_zero_sliding_with_no_boundary_layer_is_finite() {
     let est = Body::from(&p.estimate);
     let law = AtRest(Robust::new(&p.controller, &est));
     simulate_with_law(&p, Law::Custom(Arc::new(law))).unwrap();
+}
+
+/// A planar law written outside Rust is handed no pose arrays (its pose data are the sines,
+/// cosines and `det J` it can compute from `q`): `Arm::pose_arrays` is empty for the planar arm
+/// at every call of a run.
+#[wasm_bindgen_test(unsupported = test)]
+fn a_planar_law_from_outside_is_handed_no_pose_arrays() {
+    struct Pose(std::sync::Mutex<Vec<usize>>);
+    impl Controller<Planar> for Pose {
+        fn control(&self, o: &Observation<'_, Planar>) -> Result<Command<Planar>, ControlError> {
+            if let Ok(mut seen) = self.0.lock() {
+                seen.push(Planar::pose_arrays(&o.pose).len());
+            }
+            Ok(Command::torque(o.g_hat()))
+        }
+    }
+    let law = Arc::new(Pose(std::sync::Mutex::new(Vec::new())));
+    simulate_with_law(&short(Scenario::Paper1, 0.05), Law::Custom(law.clone())).unwrap();
+    let seen = law.0.lock().unwrap();
+    assert!(!seen.is_empty(), "the law was never called");
+    assert!(
+        seen.iter().all(|&n| n == 0),
+        "pose arrays of lengths {seen:?}"
+    );
 }
