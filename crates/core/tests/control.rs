@@ -322,3 +322,21 @@ fn a_planar_law_from_outside_is_handed_no_pose_arrays() {
         "pose arrays of lengths {seen:?}"
     );
 }
+
+/// A law's `Debug` names its kind (and a built-in one's gains), as an error or a log shows it;
+/// a law from outside is opaque.
+#[wasm_bindgen_test(unsupported = test)]
+fn a_law_debugs_as_its_kind() {
+    for (s, kind) in [
+        (Scenario::Paper1, "Robust("),
+        (Scenario::Paper4, "Adaptive("),
+    ] {
+        let shown = format!("{:?}", Law::builtin(&Params::preset(s)));
+        assert!(shown.starts_with(kind), "{}: {shown}", s.name());
+        assert!(shown.contains("gamma"), "{}: {shown}", s.name());
+    }
+    let mut p = Params::preset(Scenario::Paper1);
+    p.controller.kind = ControllerKind::Classical;
+    assert!(format!("{:?}", Law::builtin(&p)).starts_with("Classical("));
+    assert_eq!(format!("{:?}", as_custom(&p)), "Custom(..)");
+}
