@@ -213,11 +213,9 @@ impl Stepper {
                     fresh.held = prev.held;
                 }
                 if same_seed {
+                    // `measure` trims the history to the new delay before it reads it.
                     fresh.rng = prev.rng;
                     fresh.history = prev.history;
-                    while fresh.history.len() > fresh.delay + 1 {
-                        fresh.history.pop_front();
-                    }
                 }
             }
             fresh
