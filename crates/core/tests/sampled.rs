@@ -6,6 +6,9 @@ wasm_bindgen_test::wasm_bindgen_test_configure!(run_in_browser);
 
 mod common;
 
+use std::sync::{Arc, Mutex};
+
+use impedance_core::control::{Command, ControlError, Controller, Law, Observation, Planar};
 use impedance_core::environment::External;
 use impedance_core::noise::SplitMix64;
 use impedance_core::sim::{ClosedLoop, State};
@@ -429,4 +432,52 @@ fn set_params_at_the_same_rate_ticks_at_once() {
         .map(|i| 3 + i as u64)
         .collect();
     assert_eq!(changes, vec![13, 23], "the restarted clock's ticks");
+}
+
+/// The loop's clock across a new step size (docs/model.md §8): after `set_params` changes `dt`
+/// from `h1` to `h2` at time `t_c`, the step count goes on, `time()` is `t_c + j h2`, and the law
+/// is evaluated only at RK4's stage times from there: `t_c + m h2 / 2` for `m = 0..=2j`, each
+/// of them.
+#[wasm_bindgen_test(unsupported = test)]
+fn a_new_dt_mid_run_moves_the_clock_on_from_the_change() {
+    struct Times(Mutex<Vec<f64>>);
+    impl Controller<Planar> for Times {
+        fn control(&self, o: &Observation<'_, Planar>) -> Result<Command<Planar>, ControlError> {
+            if let Ok(mut t) = self.0.lock() {
+                t.push(o.t);
+            }
+            Ok(Command::torque(o.g_hat()))
+        }
+    }
+    let (h1, h2) = (1e-3, 4e-4);
+    let mut p = short(Scenario::Paper1, 1.0);
+    p.sim.dt = h1;
+    let law = Arc::new(Times(Mutex::new(Vec::new())));
+    let mut st = Stepper::with_law(&p, Law::Custom(law.clone())).unwrap();
+    st.advance(10, External::None, |_| {}).unwrap();
+    assert_eq!(st.steps(), 10);
+    let t_c = st.time();
+    assert!((t_c - 10.0 * h1).abs() < 1e-15, "t_c = {t_c}");
+    p.sim.dt = h2;
+    st.set_params(&p).unwrap();
+    law.0.lock().unwrap().clear();
+    st.advance(5, External::None, |_| {}).unwrap();
+    assert_eq!(st.steps(), 15);
+    assert!(
+        (st.time() - (t_c + 5.0 * h2)).abs() < 1e-15,
+        "t = {}",
+        st.time()
+    );
+    let times = law.0.lock().unwrap().clone();
+    let mut seen = [false; 11];
+    for t in &times {
+        let m = (t - t_c) / (h2 / 2.0);
+        let k = m.round();
+        assert!(
+            (m - k).abs() < 1e-9 && (0.0..=10.0).contains(&k),
+            "a law evaluated at t = {t}: {m} half steps after the change"
+        );
+        seen[k as usize] = true;
+    }
+    assert!(seen.iter().all(|&s| s), "stage times seen: {seen:?}");
 }
