@@ -12,7 +12,9 @@ use impedance_core::dynamics::Body;
 use impedance_core::environment::External;
 use impedance_core::kinematics::{Links, Trig};
 use impedance_core::params::{path, Event};
-use impedance_core::{simulate, Metrics, ParamError, Params, Scenario, SimError, Stepper};
+use impedance_core::{
+    simulate, simulate_with_progress, Metrics, ParamError, Params, Scenario, SimError, Stepper,
+};
 use nalgebra::Vector2;
 use serde_json::json;
 use wasm_bindgen_test::wasm_bindgen_test;
@@ -291,4 +293,40 @@ fn events_round_trip_through_json_and_paths() {
         Some(serde_json::to_value(&p.events).unwrap())
     );
     assert_eq!(path::set(&p, "events", json!([])).unwrap().events, vec![]);
+}
+
+/// A run reports its progress every 4096 steps, counted from the start, whatever events split
+/// its chunks (an event at step 500 and one at step 9000 here), then 1 at the end; and its bits
+/// are those of the run without progress.
+#[wasm_bindgen_test(unsupported = test)]
+fn progress_is_reported_every_4096_steps_across_events() {
+    let base = short(Scenario::Paper1, 2.0);
+    let dt = base.sim.dt;
+    let p = with(
+        &base,
+        vec![
+            event(500.0 * dt, "controller.gamma", json!(base.controller.gamma)),
+            event(
+                9000.0 * dt,
+                "controller.gamma",
+                json!(base.controller.gamma),
+            ),
+        ],
+    );
+    let n = p.steps();
+    assert!(n > 3 * 4096, "{n} steps");
+    let mut seen = Vec::new();
+    let run = simulate_with_progress(&p, |f| {
+        seen.push(f);
+        true
+    })
+    .unwrap();
+    let mut want: Vec<f64> = (1..)
+        .map(|k| k * 4096)
+        .take_while(|&k| k < n)
+        .map(|k| k as f64 / n as f64)
+        .collect();
+    want.push(1.0);
+    assert_eq!(seen, want);
+    assert_eq!(bits(&run), bits(&simulate(&p).unwrap()));
 }
