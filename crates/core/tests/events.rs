@@ -296,13 +296,13 @@ fn events_round_trip_through_json_and_paths() {
 }
 
 /// A run reports its progress every 4096 steps, counted from the start, whatever events split
-/// its chunks (an event at step 500 and one at step 9000 here), then 1 at the end; and its bits
-/// are those of the run without progress.
+/// its chunks (events at steps 500 and 9000 here), then 1 at the end and only then (a run of
+/// exactly 3 x 4096 steps too); its bits are those of the run without progress.
 #[wasm_bindgen_test(unsupported = test)]
 fn progress_is_reported_every_4096_steps_across_events() {
     let base = short(Scenario::Paper1, 2.0);
     let dt = base.sim.dt;
-    let p = with(
+    let split = with(
         &base,
         vec![
             event(500.0 * dt, "controller.gamma", json!(base.controller.gamma)),
@@ -313,20 +313,24 @@ fn progress_is_reported_every_4096_steps_across_events() {
             ),
         ],
     );
-    let n = p.steps();
-    assert!(n > 3 * 4096, "{n} steps");
-    let mut seen = Vec::new();
-    let run = simulate_with_progress(&p, |f| {
-        seen.push(f);
-        true
-    })
-    .unwrap();
-    let mut want: Vec<f64> = (1..)
-        .map(|k| k * 4096)
-        .take_while(|&k| k < n)
-        .map(|k| k as f64 / n as f64)
-        .collect();
-    want.push(1.0);
-    assert_eq!(seen, want);
-    assert_eq!(bits(&run), bits(&simulate(&p).unwrap()));
+    let whole = short(Scenario::Paper1, 3.0 * 4096.0 * dt);
+    assert_eq!(whole.steps(), 3 * 4096);
+    for p in [split, whole] {
+        let n = p.steps();
+        assert!(n > 2 * 4096, "{n} steps");
+        let mut seen = Vec::new();
+        let run = simulate_with_progress(&p, |f| {
+            seen.push(f);
+            true
+        })
+        .unwrap();
+        let mut want: Vec<f64> = (1..)
+            .map(|k| k * 4096)
+            .take_while(|&k| k < n)
+            .map(|k| k as f64 / n as f64)
+            .collect();
+        want.push(1.0);
+        assert_eq!(seen, want, "{n} steps");
+        assert_eq!(bits(&run), bits(&simulate(&p).unwrap()));
+    }
 }
