@@ -13,7 +13,8 @@
 #   ITERATE=1 bash scripts/mutants.sh              # only what the last run did not catch
 #
 # Environment: MODULES (names below), SHARD (k/n), TIMEOUT (s per mutant's tests, default
-# 300), JOBS (default 1: the machine is shared), OUT (default target/mutants), ITERATE,
+# 60: the unmutated suite takes 2 to 8 s here, and a mutant that loops forever waits for
+# it), JOBS (default 1: the machine is shared), OUT (default target/mutants), ITERATE,
 # TESTS="metrics golden" to run only the library's unit tests and these integration tests of
 # the package per mutant (faster; the score is then a lower bound of the full suite's), and
 # IN_PLACE=1 to mutate this tree itself instead of a copy (faster: no fresh build per module;
@@ -34,7 +35,7 @@ fi
 
 ALL="control impedance kinematics dynamics regressor metrics apparent environment sim stepper scheduler"
 MODULES="${MODULES:-$ALL}"
-TIMEOUT="${TIMEOUT:-300}"
+TIMEOUT="${TIMEOUT:-60}"
 JOBS="${JOBS:-1}"
 OUT="${OUT:-target/mutants}"
 mkdir -p "$OUT"
