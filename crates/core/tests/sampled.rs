@@ -481,3 +481,27 @@ fn a_new_dt_mid_run_moves_the_clock_on_from_the_change() {
     }
     assert!(seen.iter().all(|&s| s), "stage times seen: {seen:?}");
 }
+
+/// The loop's initial state (docs/model.md §8): the start's inverse kinematics at rest, the
+/// filter's offset zero, and `phi^ = phi0` as set (the adaptive law's initial estimate).
+#[wasm_bindgen_test(unsupported = test)]
+fn the_initial_state_is_the_start_at_rest_with_phi0() {
+    let mut p = Params::preset(Scenario::Paper4);
+    p.controller.phi0 = [2.5, 0.75];
+    let lp = ClosedLoop::new(&p);
+    let s0 = lp.initial_state().unwrap();
+    assert_eq!(s0.phi, nalgebra::Vector2::new(2.5, 0.75));
+    assert_eq!(s0.qd, nalgebra::Vector2::zeros());
+    assert_eq!(s0.y, nalgebra::Vector2::zeros());
+    assert_eq!(s0.ydot, nalgebra::Vector2::zeros());
+    let links = impedance_core::kinematics::Links {
+        l1: p.plant.l1,
+        l2: p.plant.l2,
+    };
+    let x0 = links.forward(&impedance_core::kinematics::Trig::new(&s0.q));
+    let start = p.trajectory.start;
+    assert!(
+        (x0[0] - start[0]).abs() < 1e-12 && (x0[1] - start[1]).abs() < 1e-12,
+        "X(q0) = {x0:?}, start {start:?}"
+    );
+}
