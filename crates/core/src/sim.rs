@@ -690,7 +690,7 @@ mod tests {
             }
             other => panic!("expected a divergence, got {other:?}"),
         };
-        for (i, name) in [(0, "q1"), (3, "qd2"), (9, "phi2")] {
+        for (i, name) in State::NAMES.iter().enumerate() {
             let with = |v: f64| {
                 let mut a = resting().to_array();
                 a[i] = v;
@@ -702,13 +702,24 @@ mod tests {
                 format!("{name} is not finite")
             );
         }
-        let mut fast = resting();
-        fast.qd[1] = -1.5 * DIVERGED_SPEED;
-        assert!(what(fast).starts_with("a joint speed reached 1.500e4"));
-        fast.qd[1] = DIVERGED_SPEED; // at the limit: fine
-        assert_eq!(check(0.25, &fast), Ok(()));
-        let mut far = resting();
-        far.y[1] = 2.0 * DIVERGED_OFFSET;
-        assert!(what(far).starts_with("the impedance filter offset reached 2.000e3"));
+        // Each joint's speed and each axis's offset on its own.
+        for j in 0..2 {
+            let mut fast = resting();
+            fast.qd[j] = -1.5 * DIVERGED_SPEED;
+            assert!(
+                what(fast).starts_with("a joint speed reached 1.500e4"),
+                "joint {j}"
+            );
+            fast.qd[j] = DIVERGED_SPEED; // at the limit: fine
+            assert_eq!(check(0.25, &fast), Ok(()));
+            let mut far = resting();
+            far.y[j] = 2.0 * DIVERGED_OFFSET;
+            assert!(
+                what(far).starts_with("the impedance filter offset reached 2.000e3"),
+                "axis {j}"
+            );
+            far.y[j] = -DIVERGED_OFFSET; // at the limit: fine
+            assert_eq!(check(0.25, &far), Ok(()));
+        }
     }
 }
