@@ -683,6 +683,9 @@ mod tests {
         let mut huge = resting();
         huge.q = Vector2::new(f64::MAX, f64::MAX); // the sum overflows; angles are not limited
         assert_eq!(check(0.5, &huge), Ok(()));
+        huge.qd[0] = -DIVERGED_SPEED; // and the limits themselves are fine
+        huge.y[1] = DIVERGED_OFFSET;
+        assert_eq!(check(0.5, &huge), Ok(()));
         let what = |s: State| match check(0.25, &s) {
             Err(SimError::Diverged { t, what }) => {
                 assert_eq!(t, 0.25);
@@ -714,6 +717,7 @@ mod tests {
             assert_eq!(check(0.25, &fast), Ok(()));
             let mut far = resting();
             far.y[j] = 2.0 * DIVERGED_OFFSET;
+            far.qd[j] = DIVERGED_SPEED; // a speed at its limit is not what is wrong
             assert!(
                 what(far).starts_with("the impedance filter offset reached 2.000e3"),
                 "axis {j}"
