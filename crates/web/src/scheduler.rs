@@ -832,4 +832,42 @@ mod tests {
         assert_eq!(s.running, None);
         assert_eq!(s.take_job(false), vec![Send(req(5, 4, true))]);
     }
+    /// Two inputs while a preview computes: the first preview answers the first input (its
+    /// latency counts from it), the next preview the second, from its own time stamp.
+    #[test]
+    fn each_preview_answers_the_inputs_no_preview_answered_yet() {
+        let mut s = settled(10.0 * LIVE_BUDGET_MS);
+        assert!(!s.live());
+        assert_eq!(s.edit(true, false, Some(10.0)), vec![QueueJob]);
+        assert_eq!(s.take_job(false), vec![Send(req(3, 2, false))]);
+        assert_eq!(s.edit(true, false, Some(20.0)), vec![QueueJob]);
+        assert_eq!(
+            s.take_job(false),
+            vec![],
+            "it waits for the running preview"
+        );
+        assert_eq!(
+            s.answered(3, true, 1.0),
+            (
+                show(DrawOn::Screen, Some(10.0)),
+                vec![Send(req(4, 3, false))]
+            )
+        );
+        let (shown, _) = s.answered(4, true, 1.0);
+        assert_eq!(shown, show(DrawOn::Screen, Some(20.0)));
+    }
+
+    /// Let go at the value in force while the newest input's preview computes: no exact run is
+    /// under way, so one is asked at once; it waits for the preview and goes out at its answer.
+    #[test]
+    fn let_go_during_the_newest_preview_asks_for_its_exact_run_at_once() {
+        let mut s = settled(10.0 * LIVE_BUDGET_MS);
+        assert_eq!(s.edit(true, false, Some(10.0)), vec![QueueJob]);
+        assert_eq!(s.take_job(false), vec![Send(req(3, 2, false))]);
+        assert_eq!(s.edit(false, true, None), vec![ArmTimer { delay_ms: 0 }]);
+        assert_eq!(s.timer_fired(), vec![], "it waits for the running preview");
+        let (shown, cmds) = s.answered(3, true, 1.0);
+        assert_eq!(shown, show(DrawOn::Screen, Some(10.0)));
+        assert_eq!(cmds.first(), Some(&Send(req(4, 2, true))), "{cmds:?}");
+    }
 }
