@@ -869,5 +869,14 @@ mod tests {
         let (shown, cmds) = s.answered(3, true, 1.0);
         assert_eq!(shown, show(DrawOn::Screen, Some(10.0)));
         assert_eq!(cmds.first(), Some(&Send(req(4, 2, true))), "{cmds:?}");
+        assert_eq!(s.newest(), 2);
+        // The timer the preview's answer armed fires while that exact run computes: nothing
+        // more is asked, and its answer (the exact latency from the input) is the last run.
+        assert_eq!(s.timer_fired(), vec![]);
+        assert_eq!(
+            s.answered(4, true, 1.0),
+            (show(DrawOn::Every, Some(10.0)), vec![])
+        );
+        assert!(s.idle());
     }
 }
