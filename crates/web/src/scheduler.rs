@@ -864,6 +864,8 @@ mod tests {
         let mut s = settled(10.0 * LIVE_BUDGET_MS);
         assert_eq!(s.edit(true, false, Some(10.0)), vec![QueueJob]);
         assert_eq!(s.take_job(false), vec![Send(req(3, 2, false))]);
+        // What a failed worker's recovery recomputes here.
+        assert_eq!(s.running(), Some(req(3, 2, false)));
         assert_eq!(s.edit(false, true, None), vec![ArmTimer { delay_ms: 0 }]);
         assert_eq!(s.timer_fired(), vec![], "it waits for the running preview");
         let (shown, cmds) = s.answered(3, true, 1.0);
