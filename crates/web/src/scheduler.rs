@@ -866,6 +866,7 @@ mod tests {
         assert_eq!(s.take_job(false), vec![Send(req(3, 2, false))]);
         // What a failed worker's recovery recomputes here.
         assert_eq!(s.running(), Some(req(3, 2, false)));
+        assert!(!s.idle(), "a run computes");
         assert_eq!(s.edit(false, true, None), vec![ArmTimer { delay_ms: 0 }]);
         assert_eq!(s.timer_fired(), vec![], "it waits for the running preview");
         let (shown, cmds) = s.answered(3, true, 1.0);
