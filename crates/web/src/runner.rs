@@ -36,7 +36,7 @@ struct Inner {
     /// Runs finished and drawn.
     runs: u64,
     /// The first preview is computed here: the worker is still loading its copy of the module
-    /// then, and the main thread has its own already (docs/performance.md, "Ready").
+    /// then, and the main thread has its own already (docs/performance.md, "Site size").
     first_here: bool,
 }
 

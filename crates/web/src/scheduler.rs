@@ -832,6 +832,7 @@ mod tests {
         assert_eq!(s.running, None);
         assert_eq!(s.take_job(false), vec![Send(req(5, 4, true))]);
     }
+
     /// Two inputs while a preview computes: the first preview answers the first input (its
     /// latency counts from it), the next preview the second, from its own time stamp.
     #[test]
