@@ -8,9 +8,10 @@ mod common;
 
 use impedance_core::apparent::{fit, Apparent, FIT_FROM_S};
 use impedance_core::arm::{
-    base_width, simulate_arm, ArmExternal, ArmLoop, ArmParams, ArmStepper, Task, ARM_SPECS,
-    PANDA_READY,
+    base_width, simulate_arm, ArmError, ArmExternal, ArmLoop, ArmParams, ArmStepper, Task,
+    ARM_SPECS, PANDA_READY,
 };
+use impedance_core::control::SerialClassical;
 use impedance_core::error::ParamError;
 use impedance_core::multibody::{Data, Model};
 use impedance_core::params::ControllerKind;
@@ -695,4 +696,109 @@ fn a_hand_turned_away_turns_the_tool_as_springs_in_series() {
             turn[a]
         );
     }
+}
+
+/// The smallest singular value of the first `rows` rows of `J` at the stepper's start.
+fn sigma_min_at_start(p: &ArmParams, rows: usize) -> f64 {
+    let st = ArmStepper::new(p, None).unwrap();
+    let model = st.closed_loop().model().clone();
+    let n = model.n();
+    let q = st.state()[..n].to_vec();
+    let mut d = Data::new(&model);
+    model.forward(&mut d, &q).unwrap();
+    model.jacobian(&mut d);
+    let j = DMatrix::from_row_slice(6, n, &d.j)
+        .rows(0, rows)
+        .into_owned();
+    let jjt = &j * j.transpose();
+    jjt.symmetric_eigenvalues().min().sqrt()
+}
+
+#[wasm_bindgen_test(unsupported = test)]
+fn the_classical_law_stops_just_below_its_singular_threshold() {
+    // docs/model.md §18.7: the task is singular when J J^T - sigma^2 I is not positive
+    // definite, i.e. when J's smallest singular value is below robot.singular_threshold.
+    for (task, rows) in [(Task::Position, 3), (Task::Pose, 6)] {
+        let mut p = classical_panda();
+        p.robot.task = Some(task);
+        let s = sigma_min_at_start(&p, rows);
+        assert!(s > 1e-3, "{task:?}: a regular start, sigma_min = {s}");
+        let first_step = |threshold: f64| {
+            let mut p = p.clone();
+            p.robot.singular_threshold = threshold;
+            let mut rows = Vec::new();
+            ArmStepper::new(&p, None).and_then(|mut st| st.advance(1, ArmExternal::None, &mut rows))
+        };
+        assert!(
+            first_step(0.999 * s).is_ok(),
+            "{task:?}: {:?}",
+            first_step(0.999 * s)
+        );
+        match first_step(1.001 * s) {
+            Err(ArmError::Singular { t, threshold, .. }) => {
+                assert_eq!(t, 0.0);
+                assert_eq!(threshold, 1.001 * s);
+            }
+            other => panic!("{task:?}: singular at sigma_min = {s}, got {other:?}"),
+        }
+    }
+}
+
+#[wasm_bindgen_test(unsupported = test)]
+fn the_classical_law_balances_its_force_reference_with_the_stiffness() {
+    // At rest with the exact model, J^T (Kd e + F_ref) + null = 0 with J of full row rank gives
+    // Kd (x_d - x) + F_ref = 0 (docs/model.md §19): the tool settles at x_d + F_ref / Kd.
+    let mut p = classical_panda();
+    p.plant.payload_mass = 0.0;
+    p.controller.torque_limit = None;
+    p.robot.task = Some(Task::Position);
+    p.trajectory.amplitude = [0.0; 3];
+    p.impedance.force_reference = [3.0, -2.0, 5.0];
+    p.sim.duration = 4.0;
+    let run = simulate_arm(&p, None).unwrap();
+    let last = run.row(run.len() - 1);
+    for a in 0..3 {
+        let x = last[run.col(&format!("x{}", a + 1)).unwrap()];
+        let xd = last[run.col(&format!("xd{}", a + 1)).unwrap()];
+        let want = p.impedance.force_reference[a] / p.impedance.stiffness[a];
+        assert!(
+            (x - xd - want).abs() < 0.02 * want.abs(),
+            "axis {a}: x - x_d = {} against F_ref / Kd = {want}",
+            x - xd
+        );
+    }
+}
+
+#[wasm_bindgen_test(unsupported = test)]
+fn the_classical_law_has_no_null_space_torque_on_a_square_task() {
+    // With as many task rows as joints (the UR5's pose), I - J^T J#^T = 0: the law computes no
+    // posture torque, even with a rest posture away from the start.
+    let mut p = classical_panda();
+    p.robot.model = "ur5".into();
+    p.robot.q0 = Some(vec![0.2, -1.0, 1.5, -0.5, 1.2, 0.3]);
+    p.robot.q_rest = Some(vec![0.6, -1.0, 1.5, -0.5, 1.2, 0.3]);
+    p.robot.task = Some(Task::Pose);
+    p.controller.null_stiffness = 50.0;
+    p.sim.duration = 0.2;
+    let run = simulate_arm(&p, None).unwrap();
+    assert_eq!(run.n, 6);
+    for i in 0..run.len() {
+        for j in 1..=6 {
+            assert_eq!(
+                run.row(i)[run.col(&format!("tn{j}")).unwrap()],
+                0.0,
+                "row {i}"
+            );
+        }
+    }
+}
+
+#[wasm_bindgen_test(unsupported = test)]
+fn the_classical_law_debugs_with_its_gains() {
+    let p = classical_panda();
+    let law = SerialClassical::new(&p.impedance, &p.controller, &PANDA_READY, 1e-3);
+    let shown = format!("{law:?}");
+    assert!(shown.starts_with("SerialClassical"), "{shown}");
+    assert!(shown.contains("k_null"), "{shown}");
+    assert!(shown.contains("stiffness"), "{shown}");
 }
