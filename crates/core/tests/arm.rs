@@ -9,14 +9,18 @@ wasm_bindgen_test::wasm_bindgen_test_configure!(run_in_browser);
 
 mod common;
 
+use std::sync::Arc;
+
 use impedance_core::arm::{
     run_to_end, simulate_arm, ArmExternal, ArmLoop, ArmParams, ArmRun, ArmStepper, Task,
-    TorqueLimit, UrdfSource,
+    TorqueLimit, UrdfSource, PANDA_READY,
 };
+use impedance_core::control::{Dynamics, SerialModel, SerialPose};
 use impedance_core::kinematics::Links;
 use impedance_core::multibody::{Data, Model, ModelOptions, SHIPPED};
 use impedance_core::params::{ControllerKind, Elbow, ForceMap};
 use impedance_core::{simulate, Params, Scenario};
+use nalgebra::DVector;
 use wasm_bindgen_test::wasm_bindgen_test;
 
 #[wasm_bindgen_test(unsupported = test)]
@@ -552,4 +556,63 @@ fn estimate_urdf_refuses_another_chain_and_a_file_without_text() {
     };
     let e = st.set_params(&q).unwrap_err().to_string();
     assert!(e.contains("estimate"), "{e}");
+}
+
+/// A pose for `SerialModel`'s dynamics, which do not read it.
+fn any_pose() -> SerialPose {
+    let eye = [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]];
+    SerialPose {
+        task: Task::Pose,
+        m: 6,
+        rows: [0, 1, 2, 3, 4, 5],
+        rotation: eye,
+        rotation_d: eye,
+        omega: [0.0; 3],
+        e_o: [0.0; 3],
+        e_o_dot: [0.0; 3],
+        omega_t: [0.0; 3],
+        omega_t_dot: [0.0; 3],
+        torque: [0.0; 3],
+    }
+}
+
+#[wasm_bindgen_test(unsupported = test)]
+fn the_estimated_model_follows_q_and_takes_shared_kinematics_as_they_are() {
+    // SerialModel keeps one workspace: its kinematics are computed again for every new q (never
+    // stale), a share at the same q keeps the M^ computed there (the plant's CRBA saved), and a
+    // share takes the given kinematics as they are, with no forward pass of its own.
+    let st = ArmStepper::new(&ArmParams::preset("panda-free").unwrap(), None).unwrap();
+    let model = Arc::new(st.closed_loop().model().clone());
+    let p_hat = st.closed_loop().p_hat().to_vec();
+    let pose = any_pose();
+    let q1 = DVector::from_column_slice(&PANDA_READY);
+    let q2 = q1.map(|v| v + 0.3);
+    let fresh = || SerialModel::new(model.clone(), &p_hat);
+    let sm = fresh();
+    assert_eq!(sm.mass(&pose, &q1), fresh().mass(&pose, &q1));
+    assert_eq!(sm.mass(&pose, &q2), fresh().mass(&pose, &q2));
+    assert_eq!(sm.gravity(&pose, &q2), fresh().gravity(&pose, &q2));
+    let n = model.n();
+    let mut out = vec![0.0; n * n];
+    assert!(sm.mass_at(q2.as_slice(), &mut out));
+    assert_eq!(out, fresh().mass(&pose, &q2).transpose().as_slice());
+    assert!(!sm.mass_at(q1.as_slice(), &mut out));
+    // A share at the same q keeps M^.
+    let mut d = Data::new(&model);
+    model.forward(&mut d, q2.as_slice()).unwrap();
+    sm.share_kinematics(&d, q2.as_slice());
+    assert!(sm.mass_at(q2.as_slice(), &mut out));
+    // Another arm's workspace is ignored.
+    let ur5 = Model::shipped("ur5", &ModelOptions::default()).unwrap();
+    let mut other = Data::new(&ur5);
+    ur5.forward(&mut other, &[0.1; 6]).unwrap();
+    sm.share_kinematics(&other, q1.as_slice());
+    sm.share_kinematics(&d, &q1.as_slice()[..6]);
+    assert_eq!(sm.gravity(&pose, &q2), fresh().gravity(&pose, &q2));
+    // The kinematics of q1 shared under q2's name are used as given.
+    model.forward(&mut d, q1.as_slice()).unwrap();
+    sm.share_kinematics(&d, q2.as_slice());
+    let g = sm.gravity(&pose, &q2);
+    assert_eq!(g, fresh().gravity(&pose, &q1));
+    assert_ne!(g, fresh().gravity(&pose, &q2));
 }
