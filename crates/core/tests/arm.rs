@@ -15,7 +15,7 @@ use impedance_core::arm::{
     run_to_end, simulate_arm, ArmExternal, ArmLoop, ArmParams, ArmRun, ArmStepper, Task,
     TorqueLimit, UrdfSource, PANDA_READY,
 };
-use impedance_core::control::{Dynamics, SerialModel, SerialPose};
+use impedance_core::control::{Arm, Dynamics, Serial, SerialModel, SerialPose};
 use impedance_core::kinematics::Links;
 use impedance_core::multibody::{Data, Model, ModelOptions, SHIPPED};
 use impedance_core::params::{ControllerKind, Elbow, ForceMap};
@@ -615,4 +615,51 @@ fn the_estimated_model_follows_q_and_takes_shared_kinematics_as_they_are() {
     let g = sm.gravity(&pose, &q2);
     assert_eq!(g, fresh().gravity(&pose, &q1));
     assert_ne!(g, fresh().gravity(&pose, &q2));
+}
+
+#[wasm_bindgen_test(unsupported = test)]
+fn a_serial_law_from_outside_is_handed_the_pose_by_name() {
+    // What the Python package hands a law of its own (crates/py): each array by name, its
+    // shape, and 3 x 3 matrices in column-major order.
+    let mut p = any_pose();
+    p.rotation = [[1.0, 2.0, 3.0], [4.0, 5.0, 6.0], [7.0, 8.0, 9.0]];
+    p.rotation_d = [[-1.0, -2.0, -3.0], [-4.0, -5.0, -6.0], [-7.0, -8.0, -9.0]];
+    p.omega = [0.1, 0.2, 0.3];
+    p.e_o = [1.1, 1.2, 1.3];
+    p.e_o_dot = [2.1, 2.2, 2.3];
+    p.omega_t = [3.1, 3.2, 3.3];
+    p.omega_t_dot = [4.1, 4.2, 4.3];
+    p.torque = [5.1, 5.2, 5.3];
+    p.m = 4;
+    p.rows = [0, 1, 2, 5, 9, 9];
+    let got = Serial::pose_arrays(&p);
+    let want: Vec<(&str, (usize, usize), Vec<f64>)> = vec![
+        (
+            "R",
+            (3, 3),
+            vec![1.0, 4.0, 7.0, 2.0, 5.0, 8.0, 3.0, 6.0, 9.0],
+        ),
+        (
+            "R_d",
+            (3, 3),
+            vec![-1.0, -4.0, -7.0, -2.0, -5.0, -8.0, -3.0, -6.0, -9.0],
+        ),
+        ("omega", (3, 1), vec![0.1, 0.2, 0.3]),
+        ("e_o", (3, 1), vec![1.1, 1.2, 1.3]),
+        ("e_o_dot", (3, 1), vec![2.1, 2.2, 2.3]),
+        ("omega_t", (3, 1), vec![3.1, 3.2, 3.3]),
+        ("omega_t_dot", (3, 1), vec![4.1, 4.2, 4.3]),
+        ("torque", (3, 1), vec![5.1, 5.2, 5.3]),
+        ("task_rows", (4, 1), vec![0.0, 1.0, 2.0, 5.0]),
+    ];
+    assert_eq!(got, want);
+}
+
+#[wasm_bindgen_test(unsupported = test)]
+fn the_estimated_model_debugs_as_its_arm() {
+    let st = ArmStepper::new(&ArmParams::preset("panda-free").unwrap(), None).unwrap();
+    let model = Arc::new(st.closed_loop().model().clone());
+    let shown = format!("{:?}", SerialModel::new(model, st.closed_loop().p_hat()));
+    assert!(shown.starts_with("SerialModel"), "{shown}");
+    assert!(shown.contains("n: 7"), "{shown}");
 }
