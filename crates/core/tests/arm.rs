@@ -663,3 +663,26 @@ fn the_estimated_model_debugs_as_its_arm() {
     assert!(shown.starts_with("SerialModel"), "{shown}");
     assert!(shown.contains("n: 7"), "{shown}");
 }
+
+#[wasm_bindgen_test(unsupported = test)]
+fn the_estimated_models_regressor_satisfies_property_3() {
+    // W(q, qd, qd_r, qdd_r) p^ = M^ qdd_r + C^(q, qd) qd_r + G^ (docs/model.md §18.3), through
+    // the Dynamics a law from outside is handed.
+    let st = ArmStepper::new(&ArmParams::preset("panda-free").unwrap(), None).unwrap();
+    let model = Arc::new(st.closed_loop().model().clone());
+    let sm = SerialModel::new(model, st.closed_loop().p_hat());
+    let pose = any_pose();
+    let q = DVector::from_column_slice(&PANDA_READY).map(|v| v + 0.1);
+    let qd = DVector::from_fn(7, |i, _| 0.3 - 0.1 * i as f64);
+    let qd_r = DVector::from_fn(7, |i, _| 0.05 * i as f64 - 0.2);
+    let qdd_r = DVector::from_fn(7, |i, _| 1.0 - 0.25 * i as f64);
+    let w = sm.regressor(&pose, &q, &qd, &qd_r, &qdd_r);
+    assert_eq!(w.shape(), (7, 70));
+    let lhs = &w * sm.parameters();
+    let rhs =
+        sm.mass(&pose, &q) * &qdd_r + sm.coriolis(&pose, &q, &qd) * &qd_r + sm.gravity(&pose, &q);
+    assert!(
+        (&lhs - &rhs).norm() < 1e-10 * (1.0 + rhs.norm()),
+        "W p^ = {lhs} against M^ qdd_r + C^ qd_r + G^ = {rhs}"
+    );
+}
