@@ -12,7 +12,7 @@ use std::sync::{Arc, Mutex};
 
 use impedance_core::arm::{base_width, simulate_arm, ArmLoop, ArmParams, ArmRun, ArmStepper};
 use impedance_core::control::{
-    Command, ControlError, Controller, Observation, Serial, SerialRobust,
+    Command, ControlError, Controller, Observation, Serial, SerialModel, SerialRobust,
 };
 use impedance_core::error::ParamError;
 use wasm_bindgen_test::wasm_bindgen_test;
@@ -392,4 +392,74 @@ fn a_law_by_value_gives_the_bits_of_the_law_in_place() {
     let by_value: Vec<u64> = spied_rows.concat().iter().map(|v| v.to_bits()).collect();
     assert_eq!(own.len(), by_value.len());
     assert!(own == by_value, "the law by value gave other bits");
+}
+
+/// A law that hands (47) the observation it gets, but with the estimated model `model`.
+struct Swapped {
+    inner: SerialRobust,
+    model: SerialModel,
+    /// What (47) said of each swapped observation (`Err`: its error's `Debug`).
+    answers: Mutex<Vec<Result<(), String>>>,
+}
+
+impl Controller<Serial> for Swapped {
+    fn control(&self, obs: &Observation<'_, Serial>) -> Result<Command<Serial>, ControlError> {
+        let swapped = Observation {
+            model: &self.model,
+            ..obs.clone()
+        };
+        let r = self.inner.control(&swapped);
+        if let Ok(mut a) = self.answers.lock() {
+            a.push(r.map(|_| ()).map_err(|e| format!("{e:?}")));
+        }
+        self.inner.control(obs)
+    }
+}
+
+#[wasm_bindgen_test(unsupported = test)]
+fn forty_seven_refuses_an_estimated_model_of_the_wrong_size() {
+    // A law from outside may hand (47) a model of its own: one whose p^ is not 10 n long is an
+    // error that names the arm's joints, not a panic.
+    let p = ArmParams::preset("panda-free").unwrap();
+    let mut lp = ArmLoop::new(&p, None).unwrap();
+    let q0 = lp.initial_state()[..7].to_vec();
+    let model = Arc::new(lp.model().clone());
+    let p_hat = lp.p_hat().to_vec();
+    let law = Arc::new(Swapped {
+        inner: SerialRobust::new(&p.controller, &q0, p.robot.singular_threshold),
+        model: SerialModel::new(model, &p_hat[..60]),
+        answers: Mutex::new(Vec::new()),
+    });
+    lp.set_law(law.clone());
+    let mut st = ArmStepper::from_loop(lp).unwrap();
+    let mut rows = Vec::new();
+    st.advance(3, impedance_core::arm::ArmExternal::None, &mut rows)
+        .unwrap();
+    let answers = law.answers.lock().unwrap().clone();
+    assert!(!answers.is_empty());
+    for a in answers {
+        let e = a.unwrap_err();
+        assert!(e.starts_with("Failed("), "{e}");
+        assert!(e.contains("do not have the arm's 7 joints"), "{e}");
+    }
+}
+
+#[wasm_bindgen_test(unsupported = test)]
+fn without_rho_the_robust_term_is_exactly_zero() {
+    // (39)'s u = rho^2 W W^T S_q / (...): with rho = 0 it is +0 at every sample, so the terms'
+    // CSV shows 0, never -0.
+    let mut p = ArmParams::preset("panda-free").unwrap();
+    p.controller.rho = 0.0;
+    p.sim.duration = 0.5;
+    let run = simulate_arm(&p, None).unwrap();
+    let mut s_seen = 0.0f64;
+    for i in 0..run.len() {
+        let r = run.row(i);
+        for j in 1..=run.n {
+            let u = r[run.col(&format!("u{j}")).unwrap()];
+            assert_eq!(u.to_bits(), 0, "row {i}: u{j} = {u}");
+            s_seen = s_seen.max(r[run.col(&format!("s{j}")).unwrap()].abs());
+        }
+    }
+    assert!(s_seen > 1e-6, "S_q is not zero along the run: {s_seen}");
 }
