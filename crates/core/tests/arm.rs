@@ -15,7 +15,7 @@ use impedance_core::arm::{
     run_to_end, simulate_arm, ArmExternal, ArmLoop, ArmParams, ArmRun, ArmStepper, Task,
     TorqueLimit, UrdfSource, PANDA_READY,
 };
-use impedance_core::control::{Arm, Dynamics, Serial, SerialModel, SerialPose};
+use impedance_core::control::{Arm, Dynamics, Serial, SerialModel, SerialPose, SerialRobust};
 use impedance_core::kinematics::Links;
 use impedance_core::multibody::{Data, Model, ModelOptions, SHIPPED};
 use impedance_core::params::{ControllerKind, Elbow, ForceMap};
@@ -656,12 +656,18 @@ fn a_serial_law_from_outside_is_handed_the_pose_by_name() {
 }
 
 #[wasm_bindgen_test(unsupported = test)]
-fn the_estimated_model_debugs_as_its_arm() {
+fn the_estimated_model_and_47_debug_with_their_arm_and_gains() {
     let st = ArmStepper::new(&ArmParams::preset("panda-free").unwrap(), None).unwrap();
     let model = Arc::new(st.closed_loop().model().clone());
     let shown = format!("{:?}", SerialModel::new(model, st.closed_loop().p_hat()));
     assert!(shown.starts_with("SerialModel"), "{shown}");
     assert!(shown.contains("n: 7"), "{shown}");
+    let p = ArmParams::preset("panda-free").unwrap();
+    let law = SerialRobust::new(&p.controller, &PANDA_READY, 1e-3);
+    let shown = format!("{law:?}");
+    assert!(shown.starts_with("SerialRobust"), "{shown}");
+    assert!(shown.contains("gamma"), "{shown}");
+    assert!(shown.contains("q_rest"), "{shown}");
 }
 
 #[wasm_bindgen_test(unsupported = test)]
