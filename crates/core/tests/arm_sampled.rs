@@ -463,3 +463,22 @@ fn without_rho_the_robust_term_is_exactly_zero() {
     }
     assert!(s_seen > 1e-6, "S_q is not zero along the run: {s_seen}");
 }
+
+#[wasm_bindgen_test(unsupported = test)]
+fn forty_seven_at_rest_on_its_target_with_no_boundary_layer_is_finite() {
+    // At rest on a held target with the posture at the start, S_q = 0 exactly; with lambda = 0,
+    // u_r's denominator eta |S_q| + lambda e^(-beta t) is 0 and u_r must be 0, not 0 / 0.
+    let mut p = ArmParams::preset("panda-free").unwrap();
+    p.trajectory.amplitude = [0.0; 3];
+    p.controller.lambda = 0.0;
+    p.sim.duration = 0.01;
+    let run = simulate_arm(&p, None).unwrap();
+    let r = run.row(0);
+    for j in 1..=run.n {
+        let s = r[run.col(&format!("s{j}")).unwrap()];
+        assert_eq!(s, 0.0, "S_q{j} at the start");
+        let ur = r[run.col(&format!("ur{j}")).unwrap()];
+        assert_eq!(ur.to_bits(), 0, "u_r{j} = {ur}");
+        assert!(r[run.col(&format!("tau{j}")).unwrap()].is_finite());
+    }
+}
