@@ -576,14 +576,19 @@ fn any_pose() -> SerialPose {
     }
 }
 
+/// The Panda of `panda-free` and its estimated parameters `p^`, for a [`SerialModel`].
+fn panda_estimate() -> (Arc<Model>, Vec<f64>) {
+    let st = ArmStepper::new(&ArmParams::preset("panda-free").unwrap(), None).unwrap();
+    let lp = st.closed_loop();
+    (Arc::new(lp.model().clone()), lp.p_hat().to_vec())
+}
+
 #[wasm_bindgen_test(unsupported = test)]
 fn the_estimated_model_follows_q_and_takes_shared_kinematics_as_they_are() {
     // SerialModel keeps one workspace: its kinematics are computed again for every new q (never
     // stale), a share at the same q keeps the M^ computed there (the plant's CRBA saved), and a
     // share takes the given kinematics as they are, with no forward pass of its own.
-    let st = ArmStepper::new(&ArmParams::preset("panda-free").unwrap(), None).unwrap();
-    let model = Arc::new(st.closed_loop().model().clone());
-    let p_hat = st.closed_loop().p_hat().to_vec();
+    let (model, p_hat) = panda_estimate();
     let pose = any_pose();
     let q1 = DVector::from_column_slice(&PANDA_READY);
     let q2 = q1.map(|v| v + 0.3);
@@ -657,9 +662,8 @@ fn a_serial_law_from_outside_is_handed_the_pose_by_name() {
 
 #[wasm_bindgen_test(unsupported = test)]
 fn the_estimated_model_and_47_debug_with_their_arm_and_gains() {
-    let st = ArmStepper::new(&ArmParams::preset("panda-free").unwrap(), None).unwrap();
-    let model = Arc::new(st.closed_loop().model().clone());
-    let shown = format!("{:?}", SerialModel::new(model, st.closed_loop().p_hat()));
+    let (model, p_hat) = panda_estimate();
+    let shown = format!("{:?}", SerialModel::new(model, &p_hat));
     assert!(shown.starts_with("SerialModel"), "{shown}");
     assert!(shown.contains("n: 7"), "{shown}");
     let p = ArmParams::preset("panda-free").unwrap();
@@ -674,9 +678,8 @@ fn the_estimated_model_and_47_debug_with_their_arm_and_gains() {
 fn the_estimated_models_regressor_satisfies_property_3() {
     // W(q, qd, qd_r, qdd_r) p^ = M^ qdd_r + C^(q, qd) qd_r + G^ (docs/model.md §18.3), through
     // the Dynamics a law from outside is handed.
-    let st = ArmStepper::new(&ArmParams::preset("panda-free").unwrap(), None).unwrap();
-    let model = Arc::new(st.closed_loop().model().clone());
-    let sm = SerialModel::new(model, st.closed_loop().p_hat());
+    let (model, p_hat) = panda_estimate();
+    let sm = SerialModel::new(model, &p_hat);
     let pose = any_pose();
     let q = DVector::from_column_slice(&PANDA_READY).map(|v| v + 0.1);
     let qd = DVector::from_fn(7, |i, _| 0.3 - 0.1 * i as f64);
